@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.22)
+project(balloon VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BALLOON_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+# ccache, when present, keeps rebuilds cheap (its cache lives outside the checkout).
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# --- Dependencies: Debian 12 packages only (tools/install-deps.sh) -------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(TBB REQUIRED)
+include(CGAL_TBB_support)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# Warnings are set per target, never globally.
+set(BALLOON_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+set(BALLOON_CGAL_WARNINGS -Wall -Wextra)  # CGAL headers are noisy under -Wconversion/-Wshadow
+
+# --- balloon_core: errors and helpers that every area uses ------------------------------------
+add_library(balloon_core STATIC
+  src/errors.cpp
+)
+target_include_directories(balloon_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(balloon_core PRIVATE ${BALLOON_WARNINGS})
+
+# --- balloon_geometry: mesh, icosphere, validation, measures ----------------------------------
+add_library(balloon_geometry STATIC
+  src/geometry/tri_mesh.cpp
+  src/geometry/measures.cpp
+  src/geometry/icosphere.cpp
+  src/geometry/validation.cpp
+  src/geometry/reference_measures.cpp
+)
+target_include_directories(balloon_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(balloon_geometry
+  PUBLIC balloon_core Eigen3::Eigen
+  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb)
+set_source_files_properties(
+  src/geometry/icosphere.cpp src/geometry/validation.cpp src/geometry/reference_measures.cpp
+  PROPERTIES COMPILE_OPTIONS "${BALLOON_CGAL_WARNINGS}")
+set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp
+  PROPERTIES COMPILE_OPTIONS "${BALLOON_WARNINGS}")
+
+# --- the balloon command -------------------------------------------------------------------------
+add_executable(balloon
+  src/cli/main.cpp
+  src/cli/check_command.cpp
+)
+target_include_directories(balloon PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(balloon PRIVATE balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(balloon PRIVATE ${BALLOON_WARNINGS})
+
+# --- tests -----------------------------------------------------------------------------------------
+if(BALLOON_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+/// \file errors.hpp
+/// The typed error hierarchy of balloon. Every public function documents which of these it throws;
+/// none of them logs and returns false.
+
+#include <stdexcept>
+#include <string>
+
+namespace balloon {
+
+/// Base of every error balloon throws on purpose.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// The caller's input (a mesh, a scene, an argument) breaks a documented precondition.
+/// The message names the input, the defect and the fix.
+class InvalidInput : public Error {
+ public:
+  explicit InvalidInput(const std::string& what) : Error(what) {}
+};
+
+/// A file could not be read or written (missing, unreadable, malformed, disk full).
+class IoError : public Error {
+ public:
+  explicit IoError(const std::string& what) : Error(what) {}
+};
+
+/// A simulation or solve left its domain of validity (non-finite state, exploding energy,
+/// inverted volume, no convergence). The message says what to change.
+class SolverDiverged : public Error {
+ public:
+  explicit SolverDiverged(const std::string& what) : Error(what) {}
+};
+
+}  // namespace balloon

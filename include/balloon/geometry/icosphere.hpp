@@ -1,0 +1,23 @@
+#pragma once
+/// \file icosphere.hpp
+/// The subdivided icosahedron, the default balloon envelope.
+
+#include "balloon/geometry/tri_mesh.hpp"
+
+namespace balloon {
+
+/// Largest icosphere level balloon builds (40962 vertices, 81920 faces).
+constexpr int kMaxIcosphereLevel = 6;
+
+/// Icosphere of the given level and radius, centred at the origin, outward oriented.
+///
+/// Built as a CGAL Surface_mesh: a regular icosahedron, then `level` 1→4 midpoint splits, each new
+/// vertex projected onto the sphere. The result is validated (closed, manifold, outward, no
+/// self-intersection, no degenerate face) before it is returned as a TriMesh.
+/// Level L has 10·4^L + 2 vertices, 20·4^L faces and 30·4^L edges.
+///
+/// Throws InvalidInput if level is outside 0..kMaxIcosphereLevel or radius is not a positive
+/// finite number.
+TriMesh icosphere(int level, double radius = 1.0);
+
+}  // namespace balloon

@@ -1,0 +1,180 @@
+// `balloon check MESH|icosphere:LEVEL`: validate an envelope and print our measures next to CGAL's.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/geometry/reference_measures.hpp"
+#include "balloon/geometry/validation.hpp"
+#include "cli/commands.hpp"
+
+namespace balloon::cli {
+namespace {
+
+struct CheckArgs {
+  std::string mesh = "icosphere:3";
+  double radius = 1.0;
+  bool json = false;
+  bool no_self_intersections = false;
+};
+
+/// A parsed `icosphere:LEVEL` spec; level -1 when the spec names a file.
+int icosphere_level(const std::string& spec) {
+  const std::string prefix = "icosphere:";
+  if (spec.rfind(prefix, 0) != 0) return -1;
+  const std::string rest = spec.substr(prefix.size());
+  size_t used = 0;
+  int level = -1;
+  try {
+    level = std::stoi(rest, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (rest.empty() || used != rest.size())
+    throw InvalidInput("'" + spec + "' is not a mesh spec: write icosphere:LEVEL with LEVEL 0.." +
+                       std::to_string(kMaxIcosphereLevel) + ", or give a mesh file");
+  return level;
+}
+
+double rel_diff(double a, double b) {
+  const double scale = std::max(std::abs(a), std::abs(b));
+  return scale == 0.0 ? 0.0 : std::abs(a - b) / scale;
+}
+
+std::string yes_no(bool b) { return b ? "yes" : "no"; }
+
+int run_check(const CheckArgs& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int level = icosphere_level(args.mesh);
+  if (level < 0) {
+    throw IoError("'" + args.mesh + "': reading mesh files is not available in this build yet; "
+                  "use icosphere:LEVEL");
+  }
+  const TriMesh mesh = icosphere(level, args.radius);
+  const auto t1 = std::chrono::steady_clock::now();
+  ValidationOptions vopt;
+  vopt.self_intersections = !args.no_self_intersections;
+  const ValidationReport report = validate(mesh.V(), mesh.F(), vopt);
+  const auto t2 = std::chrono::steady_clock::now();
+  const MeshMeasures ours = measure(mesh);
+  const auto t3 = std::chrono::steady_clock::now();
+  const bool can_reference = report.closed && report.consistently_oriented;
+  ReferenceMeasures ref;
+  if (can_reference) ref = cgal_reference_measures(mesh.V(), mesh.F(), /*exact=*/true);
+  const auto t4 = std::chrono::steady_clock::now();
+  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+
+  const double pi = 3.14159265358979323846;
+  const double r = args.radius;
+  const double sphere_volume = 4.0 / 3.0 * pi * r * r * r;
+  const double sphere_area = 4.0 * pi * r * r;
+  const double closure = ours.area_vector.norm() / std::max(ours.area, 1e-300);
+
+  if (args.json) {
+    nlohmann::json j;
+    j["mesh"] = args.mesh;
+    j["valid"] = report.is_valid_envelope();
+    j["vertices"] = report.vertices;
+    j["faces"] = report.faces;
+    j["edges"] = report.edges;
+    j["components"] = report.components;
+    j["genus"] = report.genus;
+    j["closed"] = report.closed;
+    j["manifold"] = report.manifold;
+    j["consistently_oriented"] = report.consistently_oriented;
+    j["outward"] = report.outward;
+    j["mode"] = report.mode;
+    nlohmann::json counts;
+    counts["non_triangle_faces"] = report.non_triangle_faces;
+    counts["duplicate_vertices"] = report.duplicate_vertices;
+    counts["unused_vertices"] = report.unused_vertices;
+    counts["degenerate_faces"] = report.degenerate_faces;
+    counts["boundary_edges"] = report.boundary_edges;
+    counts["non_manifold_edges"] = report.non_manifold_edges;
+    counts["non_manifold_vertices"] = report.non_manifold_vertices;
+    counts["orientation_conflicts"] = report.orientation_conflicts;
+    counts["inward_components"] = report.inward_components;
+    counts["self_intersecting_pairs"] = report.self_intersecting_pairs;
+    j["counts"] = counts;
+    j["defects"] = nlohmann::json::array();
+    for (const Defect& d : report.defects)
+      j["defects"].push_back({{"kind", defect_key(d.kind)}, {"count", d.count}, {"message", d.message}});
+    j["measures"] = {{"volume", ours.volume},
+                     {"area", ours.area},
+                     {"centroid", {ours.centroid.x(), ours.centroid.y(), ours.centroid.z()}},
+                     {"area_vector_norm", ours.area_vector.norm()}};
+    if (can_reference)
+      j["cgal"] = {{"volume", ref.volume}, {"area", ref.area}, {"exact_volume", ref.exact_volume}};
+    j["sphere"] = {{"radius", r},
+                   {"volume", sphere_volume},
+                   {"area", sphere_area},
+                   {"volume_error", (ours.volume - sphere_volume) / sphere_volume},
+                   {"area_error", (ours.area - sphere_area) / sphere_area}};
+    j["seconds"] = {{"build", secs(t0, t1)}, {"validate", secs(t1, t2)},
+                    {"measure", secs(t2, t3)}, {"cgal_reference", secs(t3, t4)}};
+    std::cout << j.dump(2) << "\n";
+    return report.is_valid_envelope() ? kOk : kInvalidMesh;
+  }
+
+  std::printf("envelope   %s (radius %g m)\n", args.mesh.c_str(), r);
+  std::printf("size       %ld vertices, %ld faces, %ld edges, %ld component(s), genus %d\n",
+              report.vertices, report.faces, report.edges, report.components, report.genus);
+  std::printf("checks     closed %s | manifold %s | consistently oriented %s | outward %s | "
+              "self-intersecting pairs %ld | degenerate faces %ld\n",
+              yes_no(report.closed).c_str(), yes_no(report.manifold).c_str(),
+              yes_no(report.consistently_oriented).c_str(), yes_no(report.outward).c_str(),
+              report.self_intersecting_pairs, report.degenerate_faces);
+  if (report.is_valid_envelope()) {
+    std::printf("verdict    valid envelope\n");
+  } else {
+    std::printf("verdict    NOT a valid envelope (%zu defect kinds):\n", report.defects.size());
+    for (const Defect& d : report.defects) std::printf("  - %s\n", d.message.c_str());
+  }
+  std::printf("\n%-16s %22s %22s %12s\n", "measure", "balloon", "CGAL", "rel. diff");
+  if (can_reference) {
+    std::printf("%-16s %22.15g %22.15g %12.2e\n", "volume [m^3]", ours.volume, ref.volume,
+                rel_diff(ours.volume, ref.volume));
+    std::printf("%-16s %22s %22.15g %12.2e\n", "  exact (GMP)", "", ref.exact_volume,
+                rel_diff(ours.volume, ref.exact_volume));
+    std::printf("%-16s %22.15g %22.15g %12.2e\n", "area [m^2]", ours.area, ref.area,
+                rel_diff(ours.area, ref.area));
+  } else {
+    std::printf("%-16s %22.15g %22s\n", "volume [m^3]", ours.volume, "(not closed)");
+    std::printf("%-16s %22.15g\n", "area [m^2]", ours.area);
+  }
+  std::printf("%-16s %22.3e   (|sum A_f n_f| / area; 0 for a closed surface)\n", "closure",
+              closure);
+  std::printf("\nagainst the sphere of radius %g: volume error %+.3e, area error %+.3e\n", r,
+              (ours.volume - sphere_volume) / sphere_volume, (ours.area - sphere_area) / sphere_area);
+  std::printf("time       build %.3f s, validate %.3f s, measure %.6f s, CGAL reference %.3f s\n",
+              secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4));
+  return report.is_valid_envelope() ? kOk : kInvalidMesh;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, std::function<int()>& run) {
+  auto args = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "check", "Validate an envelope mesh and compare our volume and area with CGAL's");
+  cmd->add_option("mesh", args->mesh, "Mesh file, or icosphere:LEVEL (0..6)")
+      ->capture_default_str();
+  cmd->add_option("--radius", args->radius, "Radius of an icosphere, m")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", args->json, "Print the report as JSON");
+  cmd->add_flag("--no-self-intersections", args->no_self_intersections,
+                "Skip CGAL's self-intersection test (the costly check)");
+  cmd->callback([args, &run] { run = [args] { return run_check(*args); }; });
+}
+
+}  // namespace balloon::cli

@@ -1,0 +1,24 @@
+#pragma once
+// Private to the balloon binary: one function per subcommand, each returning the exit status.
+
+#include <functional>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace balloon::cli {
+
+/// Exit statuses shared by every subcommand.
+enum Exit : int {
+  kOk = 0,           ///< success (for check: a valid envelope)
+  kInvalidMesh = 1,  ///< check found defects
+  kBadInput = 2,     ///< bad arguments, unreadable or malformed input
+  kFailure = 3,      ///< a run failed (solver diverged, internal error)
+};
+
+/// Registers `balloon check` on the app; `run` is set to the handler to call after parsing.
+void add_check_command(CLI::App& app, std::function<int()>& run);
+
+}  // namespace balloon::cli

@@ -1,0 +1,22 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One test binary per area keeps link time low; Catch2's main (with floating-point traps) is shared.
+add_library(balloon_test_main STATIC main.cpp support/test_meshes.cpp)
+target_include_directories(balloon_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(balloon_test_main PUBLIC Catch2::Catch2 balloon_geometry)
+target_compile_options(balloon_test_main PRIVATE ${BALLOON_WARNINGS})
+
+add_executable(geometry_tests
+  geometry/tri_mesh_test.cpp
+  geometry/icosphere_test.cpp
+  geometry/measures_test.cpp
+  geometry/validation_test.cpp
+)
+target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry)
+target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})
+catch_discover_tests(geometry_tests
+  PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The command line, exercised as a user would (exit codes, messages).
+add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh $<TARGET_FILE:balloon>)
