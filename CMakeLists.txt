@@ -24,6 +24,7 @@ find_package(TBB REQUIRED)
 include(CGAL_TBB_support)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(assimp 5.2 REQUIRED)
 
 # Warnings are set per target, never globally.
 set(BALLOON_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -43,6 +44,8 @@ add_library(balloon_geometry STATIC
   src/geometry/icosphere.cpp
   src/geometry/validation.cpp
   src/geometry/reference_measures.cpp
+  src/geometry/weld.cpp
+  src/geometry/repair.cpp
 )
 target_include_directories(balloon_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_geometry
@@ -50,9 +53,21 @@ target_link_libraries(balloon_geometry
   PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb)
 set_source_files_properties(
   src/geometry/icosphere.cpp src/geometry/validation.cpp src/geometry/reference_measures.cpp
+  src/geometry/repair.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_CGAL_WARNINGS}")
-set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp
+set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp src/geometry/weld.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_WARNINGS}")
+
+# --- balloon_io: mesh readers (own + assimp), the import policy, OBJ/PLY export -----------------
+add_library(balloon_io STATIC
+  src/io/mesh_reader.cpp
+  src/io/assimp_reader.cpp
+  src/io/import.cpp
+  src/io/export.cpp
+)
+target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(balloon_io PUBLIC balloon_geometry PRIVATE assimp::assimp)
+target_compile_options(balloon_io PRIVATE ${BALLOON_WARNINGS})
 
 # --- the balloon command -------------------------------------------------------------------------
 add_executable(balloon
@@ -60,7 +75,7 @@ add_executable(balloon
   src/cli/check_command.cpp
 )
 target_include_directories(balloon PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(balloon PRIVATE balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(balloon PRIVATE balloon_io balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(balloon PRIVATE ${BALLOON_WARNINGS})
 
 # --- tests -----------------------------------------------------------------------------------------

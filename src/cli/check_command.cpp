@@ -15,6 +15,7 @@
 #include "balloon/geometry/measures.hpp"
 #include "balloon/geometry/reference_measures.hpp"
 #include "balloon/geometry/validation.hpp"
+#include "balloon/io/import.hpp"
 #include "cli/commands.hpp"
 
 namespace balloon::cli {
@@ -25,7 +26,31 @@ struct CheckArgs {
   double radius = 1.0;
   bool json = false;
   bool no_self_intersections = false;
+  bool no_weld = false;
+  double weld_tolerance = 0.0;
+  std::vector<std::string> repairs;
+  bool keep_largest = false;
+  std::string reader = "auto";
 };
+
+nlohmann::json counts_json(const ValidationReport& report) {
+  nlohmann::json counts;
+  counts["vertices"] = report.vertices;
+  counts["faces"] = report.faces;
+  counts["edges"] = report.edges;
+  counts["components"] = report.components;
+  counts["non_triangle_faces"] = report.non_triangle_faces;
+  counts["duplicate_vertices"] = report.duplicate_vertices;
+  counts["unused_vertices"] = report.unused_vertices;
+  counts["degenerate_faces"] = report.degenerate_faces;
+  counts["boundary_edges"] = report.boundary_edges;
+  counts["non_manifold_edges"] = report.non_manifold_edges;
+  counts["non_manifold_vertices"] = report.non_manifold_vertices;
+  counts["orientation_conflicts"] = report.orientation_conflicts;
+  counts["inward_components"] = report.inward_components;
+  counts["self_intersecting_pairs"] = report.self_intersecting_pairs;
+  return counts;
+}
 
 /// A parsed `icosphere:LEVEL` spec; level -1 when the spec names a file.
 int icosphere_level(const std::string& spec) {
@@ -55,21 +80,44 @@ std::string yes_no(bool b) { return b ? "yes" : "no"; }
 int run_check(const CheckArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   const int level = icosphere_level(args.mesh);
-  if (level < 0) {
-    throw IoError("'" + args.mesh + "': reading mesh files is not available in this build yet; "
-                  "use icosphere:LEVEL");
+  Vertices V;
+  Faces F;
+  ImportReport import_report;
+  const bool from_file = level < 0;
+  if (!from_file) {
+    const TriMesh ico = icosphere(level, args.radius);
+    V = ico.V();
+    F = ico.F();
+  } else {
+    ImportOptions opt;
+    opt.weld = !args.no_weld;
+    opt.weld_tolerance = args.weld_tolerance;
+    opt.keep_largest = args.keep_largest;
+    opt.self_intersections = false;  // run below, timed on its own
+    for (const std::string& r : args.repairs) {
+      if (r == "degenerate") opt.remove_degenerate = true;
+      else if (r == "stitch") opt.stitch = true;
+      else if (r == "all") opt.remove_degenerate = opt.stitch = true;
+      else throw InvalidInput("--repair takes degenerate, stitch or all, not '" + r + "'");
+    }
+    opt.reader = args.reader == "native" ? MeshReader::Native
+                 : args.reader == "assimp" ? MeshReader::Assimp
+                                           : MeshReader::Auto;
+    ImportResult imported = import_mesh(args.mesh, opt);
+    V = std::move(imported.V);
+    F = std::move(imported.F);
+    import_report = std::move(imported.report);
   }
-  const TriMesh mesh = icosphere(level, args.radius);
   const auto t1 = std::chrono::steady_clock::now();
   ValidationOptions vopt;
   vopt.self_intersections = !args.no_self_intersections;
-  const ValidationReport report = validate(mesh.V(), mesh.F(), vopt);
+  const ValidationReport report = validate(V, F, vopt);
   const auto t2 = std::chrono::steady_clock::now();
-  const MeshMeasures ours = measure(mesh);
+  const MeshMeasures ours = measure(V, F);
   const auto t3 = std::chrono::steady_clock::now();
-  const bool can_reference = report.closed && report.consistently_oriented;
+  const bool can_reference = report.closed && report.consistently_oriented && report.manifold;
   ReferenceMeasures ref;
-  if (can_reference) ref = cgal_reference_measures(mesh.V(), mesh.F(), /*exact=*/true);
+  if (can_reference) ref = cgal_reference_measures(V, F, /*exact=*/true);
   const auto t4 = std::chrono::steady_clock::now();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
 
@@ -93,18 +141,7 @@ int run_check(const CheckArgs& args) {
     j["consistently_oriented"] = report.consistently_oriented;
     j["outward"] = report.outward;
     j["mode"] = report.mode;
-    nlohmann::json counts;
-    counts["non_triangle_faces"] = report.non_triangle_faces;
-    counts["duplicate_vertices"] = report.duplicate_vertices;
-    counts["unused_vertices"] = report.unused_vertices;
-    counts["degenerate_faces"] = report.degenerate_faces;
-    counts["boundary_edges"] = report.boundary_edges;
-    counts["non_manifold_edges"] = report.non_manifold_edges;
-    counts["non_manifold_vertices"] = report.non_manifold_vertices;
-    counts["orientation_conflicts"] = report.orientation_conflicts;
-    counts["inward_components"] = report.inward_components;
-    counts["self_intersecting_pairs"] = report.self_intersecting_pairs;
-    j["counts"] = counts;
+    j["counts"] = counts_json(report);
     j["defects"] = nlohmann::json::array();
     for (const Defect& d : report.defects)
       j["defects"].push_back({{"kind", defect_key(d.kind)}, {"count", d.count}, {"message", d.message}});
@@ -114,18 +151,43 @@ int run_check(const CheckArgs& args) {
                      {"area_vector_norm", ours.area_vector.norm()}};
     if (can_reference)
       j["cgal"] = {{"volume", ref.volume}, {"area", ref.area}, {"exact_volume", ref.exact_volume}};
-    j["sphere"] = {{"radius", r},
+    if (from_file) {
+      nlohmann::json steps = nlohmann::json::array();
+      for (const ImportStep& st : import_report.steps)
+        steps.push_back({{"step", st.name}, {"count", st.count}, {"detail", st.detail}});
+      j["import"] = {{"format", import_report.format},
+                     {"reader", import_report.reader},
+                     {"file_vertices", import_report.file_vertices},
+                     {"file_polygons", import_report.file_polygons},
+                     {"non_triangle_polygons", import_report.non_triangle_polygons},
+                     {"parts", import_report.parts},
+                     {"steps", steps},
+                     {"as_stored", counts_json(import_report.as_stored)},
+                     {"welded", counts_json(import_report.welded)}};
+    } else {
+      j["sphere"] = {{"radius", r},
                    {"volume", sphere_volume},
                    {"area", sphere_area},
                    {"volume_error", (ours.volume - sphere_volume) / sphere_volume},
                    {"area_error", (ours.area - sphere_area) / sphere_area}};
+    }
     j["seconds"] = {{"build", secs(t0, t1)}, {"validate", secs(t1, t2)},
                     {"measure", secs(t2, t3)}, {"cgal_reference", secs(t3, t4)}};
     std::cout << j.dump(2) << "\n";
     return report.is_valid_envelope() ? kOk : kInvalidMesh;
   }
 
-  std::printf("envelope   %s (radius %g m)\n", args.mesh.c_str(), r);
+  if (from_file) {
+    std::printf("envelope   %s (%s, read by %s): %ld vertices, %ld polygons", args.mesh.c_str(),
+                import_report.format.c_str(), import_report.reader.c_str(),
+                import_report.file_vertices, import_report.file_polygons);
+    if (import_report.parts > 1) std::printf(" in %d parts", import_report.parts);
+    std::printf("\n");
+    for (const ImportStep& st : import_report.steps)
+      std::printf("import     %s: %s\n", st.name.c_str(), st.detail.c_str());
+  } else {
+    std::printf("envelope   %s (radius %g m)\n", args.mesh.c_str(), r);
+  }
   std::printf("size       %ld vertices, %ld faces, %ld edges, %ld component(s), genus %d\n",
               report.vertices, report.faces, report.edges, report.components, report.genus);
   std::printf("checks     closed %s | manifold %s | consistently oriented %s | outward %s | "
@@ -138,6 +200,14 @@ int run_check(const CheckArgs& args) {
   } else {
     std::printf("verdict    NOT a valid envelope (%zu defect kinds):\n", report.defects.size());
     for (const Defect& d : report.defects) std::printf("  - %s\n", d.message.c_str());
+    if (from_file) {
+      if (report.has(DefectKind::DegenerateFaces))
+        std::printf("  try: --repair degenerate (removes the zero-area faces with CGAL)\n");
+      if (report.has(DefectKind::BoundaryEdges))
+        std::printf("  try: --repair stitch (if the open borders coincide) or --weld-tolerance 1e-6\n");
+      if (report.has(DefectKind::MultipleComponents))
+        std::printf("  try: --keep-largest (keeps the largest piece)\n");
+    }
   }
   std::printf("\n%-16s %22s %22s %12s\n", "measure", "balloon", "CGAL", "rel. diff");
   if (can_reference) {
@@ -148,13 +218,14 @@ int run_check(const CheckArgs& args) {
     std::printf("%-16s %22.15g %22.15g %12.2e\n", "area [m^2]", ours.area, ref.area,
                 rel_diff(ours.area, ref.area));
   } else {
-    std::printf("%-16s %22.15g %22s\n", "volume [m^3]", ours.volume, "(not closed)");
+    std::printf("%-16s %22.15g %22s\n", "volume [m^3]", ours.volume, "(not a closed manifold)");
     std::printf("%-16s %22.15g\n", "area [m^2]", ours.area);
   }
   std::printf("%-16s %22.3e   (|sum A_f n_f| / area; 0 for a closed surface)\n", "closure",
               closure);
-  std::printf("\nagainst the sphere of radius %g: volume error %+.3e, area error %+.3e\n", r,
-              (ours.volume - sphere_volume) / sphere_volume, (ours.area - sphere_area) / sphere_area);
+  if (!from_file)
+    std::printf("\nagainst the sphere of radius %g: volume error %+.3e, area error %+.3e\n", r,
+                (ours.volume - sphere_volume) / sphere_volume, (ours.area - sphere_area) / sphere_area);
   std::printf("time       build %.3f s, validate %.3f s, measure %.6f s, CGAL reference %.3f s\n",
               secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4));
   return report.is_valid_envelope() ? kOk : kInvalidMesh;
@@ -166,12 +237,24 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* cmd = app.add_subcommand(
       "check", "Validate an envelope mesh and compare our volume and area with CGAL's");
-  cmd->add_option("mesh", args->mesh, "Mesh file, or icosphere:LEVEL (0..6)")
+  cmd->add_option("mesh", args->mesh,
+                  "Mesh file (OBJ, PLY, STL, OFF natively; glTF/GLB and the rest through assimp), "
+                  "or icosphere:LEVEL (0..6)")
       ->capture_default_str();
   cmd->add_option("--radius", args->radius, "Radius of an icosphere, m")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", args->json, "Print the report as JSON");
+  cmd->add_flag("--no-weld", args->no_weld, "Do not weld vertices by position (see the file as stored)");
+  cmd->add_option("--weld-tolerance", args->weld_tolerance,
+                  "Weld vertices closer than this fraction of the bounding-box diagonal (0 = exact)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--repair", args->repairs, "Explicit CGAL repairs: degenerate, stitch, all")
+      ->delimiter(',');
+  cmd->add_flag("--keep-largest", args->keep_largest, "Keep only the largest connected component");
+  cmd->add_option("--reader", args->reader, "Mesh reader: auto, native, assimp")
+      ->check(CLI::IsMember({"auto", "native", "assimp"}))
+      ->capture_default_str();
   cmd->add_flag("--no-self-intersections", args->no_self_intersections,
                 "Skip CGAL's self-intersection test (the costly check)");
   cmd->callback([args, &run] { run = [args] { return run_check(*args); }; });

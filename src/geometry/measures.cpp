@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 
 namespace balloon {
 
@@ -67,6 +68,25 @@ Eigen::Vector3d area_vector(const Vertices& V, const Faces& F) {
     s += (b - a).cross(c - a);
   }
   return 0.5 * s;
+}
+
+Eigen::VectorXd edge_strains(const TriMesh& mesh, const Vertices& X) {
+  const Edges& E = mesh.edges();
+  Eigen::VectorXd s(E.rows());
+  for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    const double L = (X.row(E(e, 1)) - X.row(E(e, 0))).norm();
+    s(e) = (L - mesh.rest_lengths()(e)) / mesh.rest_lengths()(e);
+  }
+  return s;
+}
+
+Eigen::VectorXd vertex_max_of_edges(const TriMesh& mesh, const Eigen::VectorXd& edge_values) {
+  Eigen::VectorXd out =
+      Eigen::VectorXd::Constant(mesh.num_vertices(), -std::numeric_limits<double>::infinity());
+  const Edges& E = mesh.edges();
+  for (Eigen::Index e = 0; e < E.rows(); ++e)
+    for (int k = 0; k < 2; ++k) out(E(e, k)) = std::max(out(E(e, k)), edge_values(e));
+  return out;
 }
 
 Eigen::Vector3d volume_centroid(const Vertices& V, const Faces& F) { return measure(V, F).centroid; }

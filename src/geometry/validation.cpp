@@ -203,7 +203,8 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   }
 
   // Unused vertices and degenerate faces (CGAL's exact collinearity predicate).
-  // Faces that repeat a corner ("collapsed") are degenerate and take no part in the topology.
+  // Faces that repeat a corner ("collapsed", e.g. after welding a sliver) are degenerate; their
+  // remaining edges still count, as they do in CGAL's polygon-soup view.
   std::vector<char> used(nv, 0), collapsed(nf, 0);
   for (size_t f = 0; f < nf; ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
@@ -225,9 +226,9 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   std::vector<Corner> half;
   half.reserve(nf * 3);
   for (size_t f = 0; f < nf; ++f) {
-    if (collapsed[f]) continue;
     for (int k = 0; k < 3; ++k) {
       const int i = F(f, k), j = F(f, (k + 1) % 3);
+      if (i == j) continue;
       half.push_back({std::min(i, j), std::max(i, j), static_cast<int>(f), k, i < j});
     }
   }
@@ -235,7 +236,7 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
     return x.lo != y.lo ? x.lo < y.lo : (x.hi != y.hi ? x.hi < y.hi : x.face < y.face);
   });
 
-  DisjointSets face_sets(nf);        // components across manifold edges
+  DisjointSets face_sets(nf);        // components: faces joined across shared edges
   DisjointSets corner_sets(nf * 3);  // corners of one vertex joined across shared edges
   auto corner_of = [&F](int face, int vertex) {
     for (int k = 0; k < 3; ++k)
@@ -249,10 +250,8 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
     ++r.edges;
     if (uses == 1) ++r.boundary_edges;
     if (uses >= 3) ++r.non_manifold_edges;
-    if (uses == 2) {
-      if (half[g].forward == half[g + 1].forward) ++r.orientation_conflicts;
-      face_sets.unite(half[g].face, half[g + 1].face);
-    }
+    if (uses == 2 && half[g].forward == half[g + 1].forward) ++r.orientation_conflicts;
+    for (size_t x = g + 1; x < h; ++x) face_sets.unite(half[g].face, half[x].face);
     for (size_t x = g + 1; x < h; ++x) {
       for (int vtx : {half[g].lo, half[g].hi})
         corner_sets.unite(corner_of(half[g].face, vtx), corner_of(half[x].face, vtx));
@@ -265,9 +264,9 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
     std::vector<int> first_root(nv, -1);
     std::vector<char> pinched(nv, 0);
     for (size_t f = 0; f < nf; ++f) {
-      if (collapsed[f]) continue;
       for (int k = 0; k < 3; ++k) {
         const int v = F(f, k);
+        if (corner_of(static_cast<int>(f), v) != static_cast<int>(f) * 3 + k) continue;
         const int root = corner_sets.find(static_cast<int>(f) * 3 + k);
         if (first_root[v] < 0) first_root[v] = root;
         else if (first_root[v] != root) pinched[v] = 1;
@@ -277,11 +276,10 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   }
 
   // Components.
-  std::vector<int> component(nf, -1);
+  std::vector<int> component(nf, 0);
   {
     std::vector<int> label(nf, -1);
     for (size_t f = 0; f < nf; ++f) {
-      if (collapsed[f]) continue;
       const int root = face_sets.find(static_cast<int>(f));
       if (label[root] < 0) label[root] = static_cast<int>(r.components++);
       component[f] = label[root];
@@ -298,7 +296,6 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
     std::vector<Eigen::Vector3d> ref(nc, Eigen::Vector3d::Zero());
     std::vector<double> count(nc, 0.0), six_volume(nc, 0.0);
     for (size_t f = 0; f < nf; ++f) {
-      if (collapsed[f]) continue;
       for (int k = 0; k < 3; ++k) ref[component[f]] += V.row(F(f, k)).transpose();
       count[component[f]] += 3;
     }
@@ -306,7 +303,6 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
     const Eigen::Vector3d whole_ref = V.colwise().sum().transpose() / static_cast<double>(nv);
     double whole = 0;
     for (size_t f = 0; f < nf; ++f) {
-      if (collapsed[f]) continue;
       const Eigen::Vector3d a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(),
                             c = V.row(F(f, 2)).transpose();
       const Eigen::Vector3d& o = ref[component[f]];
@@ -326,8 +322,7 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
 
   // Genus from the Euler characteristic of a closed manifold: chi = V - E + F = 2 (C - g).
   if (r.closed && r.manifold) {
-    const long live_faces = r.faces - static_cast<long>(std::count(collapsed.begin(), collapsed.end(), 1));
-    const long chi = (r.vertices - r.unused_vertices) - r.edges + live_faces;
+    const long chi = (r.vertices - r.unused_vertices) - r.edges + r.faces;
     r.genus = static_cast<int>((2 * r.components - chi) / 2);
   }
 

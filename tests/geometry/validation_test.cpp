@@ -67,7 +67,7 @@ TEST_CASE("Non-manifold fan: one edge shared by three faces", "[validation]") {
   CHECK(r.boundary_edges == 6);
   CHECK_FALSE(r.manifold);
   CHECK_FALSE(r.closed);
-  CHECK(r.components == 3);  // faces are joined across manifold edges only
+  CHECK(r.components == 1);  // faces are joined across any shared edge
   CHECK(r.mode == "repaired");
   CHECK(r.has(DefectKind::NonManifoldEdges));
 }

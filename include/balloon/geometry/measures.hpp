@@ -41,6 +41,13 @@ struct MeshMeasures {
 };
 MeshMeasures measure(const Vertices& V, const Faces& F);
 
+/// Engineering strain (L − L0) / L0 of every edge of `mesh` (rest lengths L0) at positions X
+/// (#V by 3). Returns #E values. Precondition: X has mesh.num_vertices() rows.
+Eigen::VectorXd edge_strains(const TriMesh& mesh, const Vertices& X);
+
+/// For every vertex, the largest value among its incident edges (#V; -inf for an isolated vertex).
+Eigen::VectorXd vertex_max_of_edges(const TriMesh& mesh, const Eigen::VectorXd& edge_values);
+
 inline MeshMeasures measure(const TriMesh& mesh) { return measure(mesh.V(), mesh.F()); }
 inline double enclosed_volume(const TriMesh& mesh) { return enclosed_volume(mesh.V(), mesh.F()); }
 inline double surface_area(const TriMesh& mesh) { return surface_area(mesh.V(), mesh.F()); }

@@ -48,7 +48,7 @@ struct ValidationReport {
   long non_manifold_edges = 0;
   long non_manifold_vertices = 0;
   long orientation_conflicts = 0;
-  long components = 0;             ///< connected pieces (faces joined across manifold edges)
+  long components = 0;             ///< connected pieces (faces joined across shared edges)
   long self_intersecting_pairs = 0;
   bool closed = false;             ///< no boundary edge and no non-manifold edge
   bool manifold = false;           ///< no non-manifold edge or vertex

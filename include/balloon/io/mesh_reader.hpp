@@ -1,0 +1,55 @@
+#pragma once
+/// \file mesh_reader.hpp
+/// Reading polygon meshes from files, exactly as stored (no welding, no repair).
+///
+/// OBJ, OFF, PLY (ASCII, binary little- and big-endian) and STL (ASCII and binary) are read by
+/// balloon's own double-precision readers, so a mesh balloon writes reads back bit for bit.
+/// Every other format assimp knows (glTF/GLB, 3DS, DAE, FBX, …) is read through assimp, whose
+/// Debian build stores coordinates in single precision.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "balloon/geometry/tri_mesh.hpp"
+
+namespace balloon {
+
+/// A polygon soup as a file stores it.
+struct PolygonSoup {
+  Vertices V;                               ///< #V by 3 positions, as stored
+  std::vector<std::vector<int>> polygons;   ///< 0-based vertex indices, any number of corners
+  std::string format;                       ///< "obj", "off", "ply-ascii", "ply-binary-le", "stl-binary", …
+  std::string reader;                       ///< "balloon" or "assimp"
+  long skipped_elements = 0;                ///< points and lines, which are not surface
+  int parts = 1;                            ///< objects / solids / meshes the file held
+};
+
+/// Which reader to use.
+enum class MeshReader {
+  Auto,     ///< balloon's own for OBJ, OFF, PLY, STL; assimp for the rest
+  Native,   ///< balloon's own only (error for other formats)
+  Assimp,   ///< assimp for every format (single precision)
+};
+
+/// Limits that protect against hostile or accidental huge inputs.
+struct ReadLimits {
+  long max_vertices = 20'000'000;
+  long max_faces = 20'000'000;
+};
+
+/// Reads the mesh file at `path`; the format comes from the extension, checked against the content.
+/// Throws IoError if the file is missing, a directory, unreadable, empty, truncated or malformed
+/// (the message names the file, the line or byte offset, the defect and the fix), or over `limits`.
+PolygonSoup read_mesh_file(const std::string& path, MeshReader reader = MeshReader::Auto,
+                           const ReadLimits& limits = {});
+
+/// Parses a mesh held in memory with balloon's own readers. `format` is "obj", "off", "ply" or
+/// "stl". `name` is used in messages. Throws IoError as read_mesh_file does.
+PolygonSoup parse_mesh(std::string_view bytes, const std::string& format,
+                       const std::string& name = "<memory>", const ReadLimits& limits = {});
+
+/// The lower-case extension of `path` without the dot ("" if none).
+std::string file_extension(const std::string& path);
+
+}  // namespace balloon

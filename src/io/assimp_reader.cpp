@@ -1,0 +1,61 @@
+#include "io/assimp_reader.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "balloon/errors.hpp"
+
+namespace balloon::detail {
+
+PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) {
+  Assimp::Importer importer;
+  // Drop what is not geometry so that no normals, UVs or colours split vertices.
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
+                                                          aiComponent_COLORS |
+                                                          aiComponent_TANGENTS_AND_BITANGENTS);
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_RemoveComponent | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
+    throw IoError(path + ": assimp could not read it (" + importer.GetErrorString() +
+                  "); check that the file is a complete mesh in a format assimp knows");
+  }
+  PolygonSoup soup;
+  soup.reader = "assimp";
+  soup.format = file_extension(path);
+  soup.parts = static_cast<int>(scene->mNumMeshes);
+  long nv = 0, nf = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    nv += scene->mMeshes[m]->mNumVertices;
+    nf += scene->mMeshes[m]->mNumFaces;
+  }
+  if (nv > limits.max_vertices || nf > limits.max_faces) {
+    throw IoError(path + ": " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                  " faces exceed the limit (" + std::to_string(limits.max_vertices) + " / " +
+                  std::to_string(limits.max_faces) + "); decimate the mesh or raise the limit");
+  }
+  soup.V.resize(nv, 3);
+  soup.polygons.reserve(static_cast<size_t>(nf));
+  int base = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
+      const aiVector3D& p = mesh->mVertices[i];
+      soup.V.row(base + static_cast<int>(i)) << p.x, p.y, p.z;
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices < 3) {
+        ++soup.skipped_elements;
+        continue;
+      }
+      std::vector<int> poly(face.mNumIndices);
+      for (unsigned k = 0; k < face.mNumIndices; ++k) poly[k] = base + static_cast<int>(face.mIndices[k]);
+      soup.polygons.push_back(std::move(poly));
+    }
+    base += static_cast<int>(mesh->mNumVertices);
+  }
+  return soup;
+}
+
+}  // namespace balloon::detail

@@ -1,0 +1,14 @@
+#pragma once
+// Private: reading any format assimp knows into a PolygonSoup.
+
+#include <string>
+
+#include "balloon/io/mesh_reader.hpp"
+
+namespace balloon::detail {
+
+/// Reads `path` with assimp (aiProcess_PreTransformVertices to bake node transforms; polygons are
+/// kept as stored). Throws IoError with assimp's own message when it cannot read the file.
+PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits);
+
+}  // namespace balloon::detail

@@ -1,0 +1,165 @@
+#include "balloon/io/export.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/measures.hpp"
+
+namespace balloon {
+namespace {
+
+void append_number(std::string& s, double x) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, "%.17g", x);
+  s.append(buf, static_cast<size_t>(n));
+}
+
+template <typename T>
+void append_binary(std::string& s, T value) {
+  char b[sizeof(T)];
+  std::memcpy(b, &value, sizeof(T));  // little-endian host (x86_64, aarch64)
+  s.append(b, sizeof(T));
+}
+
+std::string obj_text(const Vertices& V, const Faces& F, const ExportOptions& o) {
+  std::string s;
+  s.reserve(static_cast<size_t>(V.rows()) * 60 + static_cast<size_t>(F.rows()) * 24);
+  s += "# balloon mesh\n";
+  if (!o.comment.empty()) s += "# " + o.comment + "\n";
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    s += "v ";
+    append_number(s, V(i, 0));
+    s += ' ';
+    append_number(s, V(i, 1));
+    s += ' ';
+    append_number(s, V(i, 2));
+    s += '\n';
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    s += "f " + std::to_string(F(f, 0) + 1) + ' ' + std::to_string(F(f, 1) + 1) + ' ' +
+         std::to_string(F(f, 2) + 1) + '\n';
+  }
+  return s;
+}
+
+std::string ply_bytes(const Vertices& V, const Faces& F, const ExportOptions& o) {
+  const bool binary = o.format == MeshFormat::PlyBinary;
+  Eigen::MatrixXd N;
+  if (o.normals) {
+    N = Eigen::MatrixXd::Zero(V.rows(), 3);
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const Eigen::RowVector3d a = V.row(F(f, 0));
+      const Eigen::RowVector3d n = (V.row(F(f, 1)) - a).cross(V.row(F(f, 2)) - a);  // 2 A_f n_f
+      for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
+    }
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const double len = N.row(i).norm();
+      if (len > 0) N.row(i) /= len;
+    }
+  }
+  std::string s = "ply\nformat ";
+  s += binary ? "binary_little_endian 1.0\n" : "ascii 1.0\n";
+  s += "comment written by balloon\n";
+  if (!o.comment.empty()) s += "comment " + o.comment + "\n";
+  s += "element vertex " + std::to_string(V.rows()) + "\n";
+  s += "property double x\nproperty double y\nproperty double z\n";
+  if (o.normals) s += "property double nx\nproperty double ny\nproperty double nz\n";
+  if (o.vertex_strain) s += "property double strain\n";
+  s += "element face " + std::to_string(F.rows()) + "\n";
+  s += "property list uchar int vertex_indices\nend_header\n";
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    double row[7];
+    int n = 0;
+    for (int k = 0; k < 3; ++k) row[n++] = V(i, k);
+    if (o.normals)
+      for (int k = 0; k < 3; ++k) row[n++] = N(i, k);
+    if (o.vertex_strain) row[n++] = (*o.vertex_strain)(i);
+    for (int k = 0; k < n; ++k) {
+      if (binary) {
+        append_binary(s, row[k]);
+      } else {
+        if (k) s += ' ';
+        append_number(s, row[k]);
+      }
+    }
+    if (!binary) s += '\n';
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (binary) {
+      append_binary(s, static_cast<unsigned char>(3));
+      for (int k = 0; k < 3; ++k) append_binary(s, static_cast<int32_t>(F(f, k)));
+    } else {
+      s += "3 " + std::to_string(F(f, 0)) + ' ' + std::to_string(F(f, 1)) + ' ' +
+           std::to_string(F(f, 2)) + '\n';
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw IoError(path + ": cannot be written (" + std::strerror(errno) + ")");
+  const std::string tmp = tmpl;
+  auto fail = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw IoError(path + ": " + what + " (" + std::strerror(err) + "); nothing was written");
+  };
+  size_t done = 0;
+  while (done < contents.size()) {
+    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write failed");
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL) fail("write failed");
+  if (::fchmod(fd, 0644) != 0) fail("cannot set permissions");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(path + ": write failed (" + std::strerror(err) + "); nothing was written");
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(path + ": cannot be put in place (" + std::strerror(err) + "); nothing was written");
+  }
+}
+
+void write_mesh(const std::string& path, const Vertices& V, const Faces& F, const ExportOptions& o) {
+  require_index_valid(V, F);
+  if (o.vertex_strain && o.vertex_strain->size() != V.rows())
+    throw InvalidInput("vertex_strain has " + std::to_string(o.vertex_strain->size()) +
+                       " entries for " + std::to_string(V.rows()) + " vertices");
+  write_file_atomically(path, o.format == MeshFormat::Obj ? obj_text(V, F, o) : ply_bytes(V, F, o));
+}
+
+MeshFormat mesh_format_for(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".obj" || ext == ".OBJ") return MeshFormat::Obj;
+  if (ext == ".ply" || ext == ".PLY") return MeshFormat::PlyBinary;
+  throw InvalidInput(path + ": balloon writes .obj and .ply meshes, not '" + ext + "'");
+}
+
+std::string frame_file_name(long index, MeshFormat format) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "frame_%06ld.%s", index, format == MeshFormat::Obj ? "obj" : "ply");
+  return buf;
+}
+
+}  // namespace balloon
