@@ -78,6 +78,11 @@ target_include_directories(balloon PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon PRIVATE balloon_io balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(balloon PRIVATE ${BALLOON_WARNINGS})
 
+# --- tools ---------------------------------------------------------------------------------------
+add_executable(balloon_make_meshes tools/make_meshes.cpp)
+target_link_libraries(balloon_make_meshes PRIVATE balloon_io balloon_geometry)
+target_compile_options(balloon_make_meshes PRIVATE ${BALLOON_WARNINGS})
+
 # --- tests -----------------------------------------------------------------------------------------
 if(BALLOON_BUILD_TESTS)
   enable_testing()

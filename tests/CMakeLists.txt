@@ -18,5 +18,22 @@ target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})
 catch_discover_tests(geometry_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(io_tests
+  io/mesh_reader_test.cpp
+  io/export_test.cpp
+  io/import_test.cpp
+  io/real_corpus_test.cpp
+)
+target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json)
+target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
+target_compile_definitions(io_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The corpus tests exit 77 when ../shared/meshes/real is absent: CTest reports them skipped.
+catch_discover_tests(io_tests
+  PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}" SKIP_RETURN_CODE 77)
+
 # The command line, exercised as a user would (exit codes, messages).
-add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh $<TARGET_FILE:balloon>)
+add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh
+  $<TARGET_FILE:balloon> ${PROJECT_SOURCE_DIR})
+add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
+  $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})

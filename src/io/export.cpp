@@ -1,5 +1,6 @@
 #include "balloon/io/export.hpp"
 
+#include <Eigen/Geometry>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
