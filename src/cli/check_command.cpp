@@ -27,6 +27,8 @@ struct CheckArgs {
   bool json = false;
   bool no_self_intersections = false;
   bool no_weld = false;
+  bool sequential = false;
+  bool parallel = false;
   double weld_tolerance = 0.0;
   std::vector<std::string> repairs;
   bool keep_largest = false;
@@ -111,6 +113,8 @@ int run_check(const CheckArgs& args) {
   const auto t1 = std::chrono::steady_clock::now();
   ValidationOptions vopt;
   vopt.self_intersections = !args.no_self_intersections;
+  if (args.sequential) vopt.threads = ValidationOptions::Threads::Sequential;
+  if (args.parallel) vopt.threads = ValidationOptions::Threads::Parallel;
   const ValidationReport report = validate(V, F, vopt);
   const auto t2 = std::chrono::steady_clock::now();
   const MeshMeasures ours = measure(V, F);
@@ -171,7 +175,7 @@ int run_check(const CheckArgs& args) {
                    {"volume_error", (ours.volume - sphere_volume) / sphere_volume},
                    {"area_error", (ours.area - sphere_area) / sphere_area}};
     }
-    j["seconds"] = {{"build", secs(t0, t1)}, {"validate", secs(t1, t2)},
+    j["seconds"] = {{"load", secs(t0, t1)}, {"validate", secs(t1, t2)},
                     {"measure", secs(t2, t3)}, {"cgal_reference", secs(t3, t4)}};
     std::cout << j.dump(2) << "\n";
     return report.is_valid_envelope() ? kOk : kInvalidMesh;
@@ -226,7 +230,7 @@ int run_check(const CheckArgs& args) {
   if (!from_file)
     std::printf("\nagainst the sphere of radius %g: volume error %+.3e, area error %+.3e\n", r,
                 (ours.volume - sphere_volume) / sphere_volume, (ours.area - sphere_area) / sphere_area);
-  std::printf("time       build %.3f s, validate %.3f s, measure %.6f s, CGAL reference %.3f s\n",
+  std::printf("time       load %.3f s, validate %.3f s, measure %.6f s, CGAL reference %.3f s\n",
               secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4));
   return report.is_valid_envelope() ? kOk : kInvalidMesh;
 }
@@ -245,6 +249,12 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", args->json, "Print the report as JSON");
+  auto* seq = cmd->add_flag("--sequential", args->sequential,
+                            "Run the self-intersection test on one core");
+  cmd->add_flag("--parallel", args->parallel,
+                "Run the self-intersection test on all cores with TBB (default: only with 4+ "
+                "hardware threads, where it pays)")
+      ->excludes(seq);
   cmd->add_flag("--no-weld", args->no_weld, "Do not weld vertices by position (see the file as stored)");
   cmd->add_option("--weld-tolerance", args->weld_tolerance,
                   "Weld vertices closer than this fraction of the bounding-box diagonal (0 = exact)")

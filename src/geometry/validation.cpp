@@ -12,6 +12,7 @@
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "balloon/errors.hpp"
 #include "geometry/cgal_mesh.hpp"
@@ -116,7 +117,7 @@ void describe(ValidationReport& r) {
 /// CGAL's self-intersection count (pairs of distinct faces). Builds a Surface_mesh from the soup
 /// directly when it is a polygon mesh ("direct"), otherwise after CGAL's orient_polygon_soup,
 /// which duplicates vertices at non-manifold places ("repaired").
-long count_self_intersections(const Vertices& V, const Faces& F, std::string& mode) {
+long count_self_intersections(const Vertices& V, const Faces& F, bool parallel, std::string& mode) {
   std::vector<cgal::Point> points;
   std::vector<std::array<int, 3>> polygons;
   cgal::to_soup(V, F, points, polygons);
@@ -135,7 +136,10 @@ long count_self_intersections(const Vertices& V, const Faces& F, std::string& mo
   cgal::Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
   std::vector<std::pair<cgal::Mesh::Face_index, cgal::Mesh::Face_index>> pairs;
-  PMP::self_intersections<CGAL::Parallel_if_available_tag>(mesh, std::back_inserter(pairs));
+  if (parallel)
+    PMP::self_intersections<CGAL::Parallel_if_available_tag>(mesh, std::back_inserter(pairs));
+  else
+    PMP::self_intersections<CGAL::Sequential_tag>(mesh, std::back_inserter(pairs));
   return std::count_if(pairs.begin(), pairs.end(),
                        [](const auto& p) { return p.first != p.second; });
 }
@@ -327,7 +331,12 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   }
 
   r.self_intersecting_pairs = -1;
-  if (options.self_intersections) r.self_intersecting_pairs = count_self_intersections(V, F, r.mode);
+  if (options.self_intersections) r.self_intersecting_pairs = count_self_intersections(
+        V, F,
+        options.threads == ValidationOptions::Threads::Parallel ||
+            (options.threads == ValidationOptions::Threads::Auto &&
+             std::thread::hardware_concurrency() >= 4),
+        r.mode);
 
   describe(r);
   return r;

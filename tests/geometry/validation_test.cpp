@@ -167,3 +167,14 @@ TEST_CASE("Validation refuses what cannot be measured", "[validation]") {
   const ValidationReport empty = validate(Vertices(0, 3), Faces(0, 3));
   CHECK(empty.has(DefectKind::Empty));
 }
+
+TEST_CASE("Sequential and parallel self-intersection tests agree", "[validation]") {
+  const auto s = test::two_spheres(3, 1.2);
+  ValidationOptions seq, par;
+  seq.threads = ValidationOptions::Threads::Sequential;
+  par.threads = ValidationOptions::Threads::Parallel;
+  const long a = validate(s.V, s.F, seq).self_intersecting_pairs;
+  const long b = validate(s.V, s.F, par).self_intersecting_pairs;
+  CHECK(a > 0);
+  CHECK(a == b);
+}

@@ -76,6 +76,10 @@ struct ValidationReport {
 struct ValidationOptions {
   /// Run CGAL's self-intersection test (the costly part, parallel with TBB).
   bool self_intersections = true;
+  /// How to run it: CGAL's sequential variant, or its TBB-parallel one. Measured on 2 cores
+  /// (README), the parallel variant is ~10% slower at 82k faces, so Auto picks it only on
+  /// machines with 4 or more hardware threads.
+  enum class Threads { Auto, Sequential, Parallel } threads = Threads::Auto;
 };
 
 /// Validates the triangle mesh (V #V by 3, F #F by 3) through CGAL: combinatorial checks on the
