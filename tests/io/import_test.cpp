@@ -1,7 +1,10 @@
 #include "balloon/io/import.hpp"
 
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
@@ -150,4 +153,54 @@ TEST_CASE("The project's own envelopes in meshes/ load as valid envelopes", "[im
       CHECK(enclosed_volume(m) > 0);
     }
   }
+}
+
+namespace {
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    for (int k = 3; k >= 0; --k) out += t[(v >> (6 * k)) & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
+    out += t[(v >> 18) & 63];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("glTF goes through assimp and gets the same policy", "[import][assimp]") {
+  // A tetrahedron as glTF 2.0 with its buffer in a data URI, and a node that translates it.
+  const float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const uint16_t idx[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  std::string buf(reinterpret_cast<const char*>(pos), sizeof pos);
+  buf.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  const std::string gltf =
+      R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],)"
+      R"("nodes":[{"mesh":0,"translation":[0,0,5]}],)"
+      R"("meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],)"
+      R"("buffers":[{"byteLength":72,"uri":"data:application/octet-stream;base64,)" + base64(buf) + R"("}],)"
+      R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":24}],)"
+      R"("accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,1]},)"
+      R"({"bufferView":1,"componentType":5123,"count":12,"type":"SCALAR"}]})";
+  const std::string path = "/tmp/balloon_test_tetra_" + std::to_string(::getpid()) + ".gltf";
+  {
+    std::ofstream out(path);
+    out << gltf;
+  }
+  const ImportResult r = import_mesh(path);
+  std::remove(path.c_str());
+  INFO(r.report.describe());
+  CHECK(r.report.reader == "assimp");
+  CHECK(r.report.accepted());
+  CHECK(enclosed_volume(r.V, r.F) == Approx(1.0 / 6.0).epsilon(1e-6));
+  CHECK(r.V.col(2).minCoeff() == Approx(5.0));  // the node transform was applied
 }
