@@ -69,6 +69,20 @@ target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVA
 target_link_libraries(balloon_io PUBLIC balloon_geometry PRIVATE assimp::assimp)
 target_compile_options(balloon_io PRIVATE ${BALLOON_WARNINGS})
 
+# --- balloon_physics: envelope model, gas, atmosphere, forces, solvers --------------------------
+add_library(balloon_physics STATIC
+  src/physics/atmosphere.cpp
+  src/physics/gas.cpp
+  src/physics/envelope.cpp
+  src/physics/forces.cpp
+  src/physics/potential.cpp
+  src/physics/newton.cpp
+  src/physics/equilibrium.cpp
+)
+target_include_directories(balloon_physics PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(balloon_physics PUBLIC balloon_geometry)
+target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS})
+
 # --- the balloon command -------------------------------------------------------------------------
 add_executable(balloon
   src/cli/main.cpp

@@ -32,6 +32,14 @@ target_compile_definitions(io_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE
 catch_discover_tests(io_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}" SKIP_RETURN_CODE 77)
 
+add_executable(physics_tests
+  physics/potential_test.cpp
+  physics/equilibrium_test.cpp
+)
+target_link_libraries(physics_tests PRIVATE balloon_test_main balloon_physics balloon_geometry)
+target_compile_options(physics_tests PRIVATE ${BALLOON_WARNINGS})
+catch_discover_tests(physics_tests)
+
 # The command line, exercised as a user would (exit codes, messages).
 add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh
   $<TARGET_FILE:balloon> ${PROJECT_SOURCE_DIR})

@@ -10,6 +10,13 @@
 
 namespace balloon {
 
+bool all_finite(const Vertices& V) {
+  const double* d = V.data();
+  for (Eigen::Index i = 0; i < V.size(); ++i)
+    if (!std::isfinite(d[i])) return false;
+  return true;
+}
+
 void require_index_valid(const Vertices& V, const Faces& F) {
   for (Eigen::Index i = 0; i < V.rows(); ++i) {
     for (int k = 0; k < 3; ++k) {

@@ -19,6 +19,10 @@ using Edges = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
 /// per coordinate, so it raises no floating-point exception on NaN or infinity.
 void require_index_valid(const Vertices& V, const Faces& F);
 
+/// True when every coordinate is finite (std::isfinite per entry: raises no floating-point
+/// exception on NaN or infinity, unlike Eigen's allFinite()).
+bool all_finite(const Vertices& V);
+
 /// A triangle mesh: `V` (#V by 3, double) and `F` (#F by 3, int) plus the topology that the
 /// measures and the solver need, built once at construction:
 ///  - `edges()`        #E by 2, unique undirected edges, sorted lexicographically (i < j);

@@ -1,0 +1,41 @@
+#pragma once
+/// \file envelope.hpp
+/// The elastic envelope: rest mesh, per-edge stiffness and lumped masses.
+
+#include <Eigen/Core>
+
+#include "balloon/geometry/tri_mesh.hpp"
+
+namespace balloon {
+
+/// How stiff the rubber is.
+struct Material {
+  enum class Kind {
+    UniformK,  ///< every edge has stiffness k (N/m)
+    Membrane,  ///< Young's modulus E (Pa) and thickness h (m): k_e = E h Σ_{t∋e} A_t / L0_e²
+  } kind = Kind::UniformK;
+  double k = 350.0;
+  double young = 1.0e6;
+  double thickness = 2.0e-4;
+};
+
+/// The envelope as the solver sees it: flat arrays built once from a validated mesh.
+struct EnvelopeModel {
+  TriMesh rest;                 ///< rest mesh: topology, rest positions, rest lengths
+  Eigen::VectorXd stiffness;    ///< k_e, #E, N/m
+  Eigen::VectorXd mass;         ///< lumped envelope mass m_i, #V, kg
+  Eigen::VectorXd weight;       ///< m_i / Σ m (spreads gas mass, buoyancy and drag), #V
+  double total_mass = 0;        ///< Σ m_i, kg
+  double rest_volume = 0;       ///< m³
+  double rest_area = 0;         ///< m²
+};
+
+/// Builds the envelope model: m_i = M Σ_{f∋i} A_f / (3 A) (a third of each incident rest triangle's
+/// area, so irregular meshes get fair masses); stiffness from the material. For Membrane, an
+/// equilateral lattice gets k = (√3/2) E h on every interior edge, and the value does not change
+/// when the mesh is refined.
+/// Throws InvalidInput for a non-positive mass, stiffness, modulus or thickness, or a mesh with a
+/// zero-area face.
+EnvelopeModel make_envelope(TriMesh rest, double envelope_mass, const Material& material);
+
+}  // namespace balloon

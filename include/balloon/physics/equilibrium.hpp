@@ -1,0 +1,39 @@
+#pragma once
+/// \file equilibrium.hpp
+/// The static equilibrium of an inflated envelope: the minimiser of U (potential.hpp) with rigid
+/// motions removed. The reference that dynamic runs are measured against.
+
+#include "balloon/physics/envelope.hpp"
+#include "balloon/physics/gas.hpp"
+
+namespace balloon {
+
+struct EquilibriumOptions {
+  /// Converged when max_i |∇U_i| ≤ tolerance × force scale (the largest sum of spring-force
+  /// magnitudes on one vertex at the solution).
+  double tolerance = 1e-10;
+  int max_iterations = 200;
+};
+
+struct EquilibriumResult {
+  Vertices X;               ///< equilibrium positions, #V by 3
+  double volume = 0;        ///< m³
+  double pressure = 0;      ///< absolute gas pressure, Pa
+  double gauge = 0;         ///< p − p_ambient, Pa
+  double stretch = 0;       ///< λ = (V / V0)^(1/3)
+  double max_stretch = 0;   ///< largest L / L0
+  double gradient_norm = 0; ///< max_i |∇U_i|, N
+  double force_scale = 0;   ///< N
+  int iterations = 0;       ///< Newton iterations
+  int cg_iterations = 0;
+  bool converged = false;
+};
+
+/// Minimises U from the rest shape (first along uniform scaling, then Newton–CG in all
+/// coordinates, translation removed; rotation is a flat direction the steps do not excite).
+/// Throws SolverDiverged if no equilibrium is found (e.g. the fill exceeds what the springs can
+/// hold), naming the fill and what to change.
+EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& gas,
+                                    double ambient_pressure, const EquilibriumOptions& options = {});
+
+}  // namespace balloon

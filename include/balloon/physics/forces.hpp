@@ -1,0 +1,47 @@
+#pragma once
+/// \file forces.hpp
+/// The physics kernels: small, pure, allocation-free loops over edges and faces. Positions X,
+/// velocities and outputs are #V by 3 (row i = vertex i). "Accumulate" kernels add into `out`.
+
+#include <Eigen/Core>
+
+#include "balloon/geometry/tri_mesh.hpp"
+
+namespace balloon {
+
+/// Spring energy Σ_e ½ k_e (L_e − L0_e)², and (if G is not null) accumulates its gradient:
+/// ∂U/∂x_i = −k_e (L − L0) ê_ij, ∂U/∂x_j = +k_e (L − L0) ê_ij, ê_ij the unit vector from i to j.
+/// (The force on i, −∂U/∂x_i = k_e (L − L0) ê_ij, pulls i toward j when the spring is stretched.)
+double spring_energy(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                     const Vertices& X, Vertices* G);
+
+/// Accumulates the spring Hessian times P: per edge, H_e = k [ê êᵀ + (1 − L0/L)(I − ê êᵀ)] acting
+/// on P_j − P_i. With `psd`, the factor (1 − L0/L) is clamped at 0 (compressed springs get no
+/// negative lateral stiffness), which keeps the matrix positive semi-definite.
+void spring_hessian_times(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                          const Vertices& X, const Vertices& P, bool psd, Vertices& out);
+
+/// Accumulates the 3×3 diagonal blocks of the spring Hessian (for preconditioning): block i gets
+/// Σ_e∋i H_e. `blocks` is #V by 9 (row-major 3×3 per vertex).
+void spring_hessian_diagonal(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                             const Vertices& X, bool psd, Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& blocks);
+
+/// Volume gradient ∇V: row i = Σ_{f ∋ i} A_f n_f / 3 = Σ_f (1/6)(b − a) × (c − a). Overwrites GV.
+/// For a closed mesh this is exactly ∂V/∂x_i, so the pressure force on vertex i is
+/// (p − p_ambient) ∇V_i (SPEC: (p − p_amb) A_f n_f / 3 from each incident face).
+void volume_gradient(const Faces& F, const Vertices& X, Vertices& GV);
+
+/// Accumulates (∇²V) P, the Hessian of the enclosed volume times P (per face:
+/// δ g_a = (1/6)[(δb − δa) × (c − a) + (b − a) × (δc − δa)], and cyclically).
+void volume_hessian_times(const Faces& F, const Vertices& X, const Vertices& P, double scale,
+                          Vertices& out);
+
+/// Accumulates edge damping −c ((v_i − v_j)·ê) ê on i and the opposite on j (damps stretching
+/// rates, not rigid motion).
+void edge_damping_forces(const Edges& E, double c, const Vertices& X, const Vertices& Vel,
+                         Vertices& out);
+
+/// Largest L / L0 over all edges, and the edge where it occurs.
+double max_stretch(const Edges& E, const Eigen::VectorXd& rest, const Vertices& X, int* edge);
+
+}  // namespace balloon

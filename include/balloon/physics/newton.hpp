@@ -1,0 +1,50 @@
+#pragma once
+/// \file newton.hpp
+/// Truncated Newton minimisation (Newton–CG with a line search), matrix-free. Used by the static
+/// equilibrium solver and by the implicit Euler step, which minimise different energies.
+
+#include <Eigen/Core>
+#include <functional>
+
+#include "balloon/geometry/tri_mesh.hpp"
+
+namespace balloon {
+
+/// The function to minimise over positions X (#V by 3).
+struct Objective {
+  virtual ~Objective() = default;
+  /// f(X).
+  virtual double value(const Vertices& X) = 0;
+  /// f(X) and its gradient G (overwritten).
+  virtual double gradient(const Vertices& X, Vertices& G) = 0;
+  /// Linearises at X (caches what hessian_times needs).
+  virtual void linearize(const Vertices& X) = 0;
+  /// out = H P at the linearisation point.
+  virtual void hessian_times(const Vertices& P, Vertices& out) = 0;
+  /// Diagonal of H (3#V, row-major order of X) for the Jacobi preconditioner.
+  virtual Eigen::VectorXd hessian_diagonal() = 0;
+};
+
+struct NewtonOptions {
+  double gradient_tolerance = 1e-9;  ///< stop when max_i |G_i| ≤ this (absolute)
+  int max_iterations = 200;
+  int max_cg_iterations = 2000;
+  /// Remove the mean (translation) of every step: for energies invariant under translation.
+  bool remove_translation = false;
+};
+
+struct NewtonResult {
+  bool converged = false;
+  int iterations = 0;
+  int cg_iterations = 0;
+  double gradient_norm = 0;  ///< max_i |G_i| at the end
+  double value = 0;
+};
+
+/// Minimises `f` starting from X (changed in place). Each Newton step solves H p = −G by
+/// Jacobi-preconditioned CG to a relative residual min(0.5, sqrt(|G|/|G0|)) (stopping early at
+/// negative curvature), then backtracks from α = 1 (Armijo, or a smaller gradient where the
+/// change in f is below rounding). Never throws for lack of convergence: the result says.
+NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& options);
+
+}  // namespace balloon

@@ -1,0 +1,54 @@
+#include "balloon/physics/envelope.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/measures.hpp"
+
+namespace balloon {
+
+EnvelopeModel make_envelope(TriMesh rest, double envelope_mass, const Material& material) {
+  if (!(envelope_mass > 0) || !std::isfinite(envelope_mass))
+    throw InvalidInput("envelope mass must be a positive number of kg, got " + std::to_string(envelope_mass));
+  EnvelopeModel m;
+  const Vertices& X = rest.V();
+  const Faces& F = rest.F();
+  const int nv = rest.num_vertices();
+  Eigen::VectorXd face_area(F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = X.row(F(f, 0));
+    face_area(f) = 0.5 * (X.row(F(f, 1)) - a).cross(X.row(F(f, 2)) - a).norm();
+    if (!(face_area(f) > 0)) throw InvalidInput("face " + std::to_string(f) + " has zero area at rest");
+  }
+  m.rest_area = face_area.sum();
+  m.rest_volume = enclosed_volume(X, F);
+  m.mass = Eigen::VectorXd::Zero(nv);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) m.mass(F(f, k)) += face_area(f) / 3.0;
+  m.weight = m.mass / m.rest_area;
+  m.mass = envelope_mass * m.weight;
+  m.total_mass = envelope_mass;
+
+  m.stiffness.resize(rest.num_edges());
+  if (material.kind == Material::Kind::UniformK) {
+    if (!(material.k > 0) || !std::isfinite(material.k))
+      throw InvalidInput("spring stiffness k must be a positive number of N/m, got " + std::to_string(material.k));
+    m.stiffness.setConstant(material.k);
+  } else {
+    if (!(material.young > 0) || !(material.thickness > 0))
+      throw InvalidInput("Young's modulus and thickness must be positive");
+    for (int e = 0; e < rest.num_edges(); ++e) {
+      double area = 0;
+      auto [first, last] = rest.edge_faces(e);
+      for (auto it = first; it != last; ++it) area += face_area(*it);
+      const double L0 = rest.rest_lengths()(e);
+      m.stiffness(e) = material.young * material.thickness * area / (L0 * L0);
+    }
+  }
+  m.rest = std::move(rest);
+  return m;
+}
+
+}  // namespace balloon

@@ -1,0 +1,128 @@
+#include "balloon/physics/equilibrium.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/physics/forces.hpp"
+#include "balloon/physics/newton.hpp"
+#include "balloon/physics/potential.hpp"
+
+namespace balloon {
+namespace {
+
+struct PotentialObjective : Objective {
+  Potential& U;
+  explicit PotentialObjective(Potential& u) : U(u) {}
+  double value(const Vertices& X) override { return U.energy(X); }
+  double gradient(const Vertices& X, Vertices& G) override { return U.gradient(X, G); }
+  void linearize(const Vertices& X) override { U.linearize(X); }
+  void hessian_times(const Vertices& P, Vertices& out) override { U.hessian_times(P, out); }
+  Eigen::VectorXd hessian_diagonal() override {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * U.envelope().rest.num_vertices());
+    U.add_hessian_diagonal(d);
+    return d;
+  }
+};
+
+/// d/ds U(c + s (X0 − c)): the derivative of the energy along uniform scaling about the centroid.
+double scaling_slope(const Potential& U, const Vertices& X0, const Eigen::RowVector3d& c, double s) {
+  Vertices X = (X0.rowwise() - c) * s;
+  X.rowwise() += c;
+  Vertices G;
+  U.gradient(X, G);
+  return ((X0.rowwise() - c).array() * G.array()).sum();
+}
+
+double spring_force_scale(const EnvelopeModel& env, const Vertices& X) {
+  const TriMesh& m = env.rest;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(m.num_vertices());
+  for (int e = 0; e < m.num_edges(); ++e) {
+    const int i = m.edges()(e, 0), j = m.edges()(e, 1);
+    const double f = std::abs(env.stiffness(e) * ((X.row(j) - X.row(i)).norm() - m.rest_lengths()(e)));
+    sum(i) += f;
+    sum(j) += f;
+  }
+  return sum.maxCoeff();
+}
+
+}  // namespace
+
+EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& gas,
+                                    double ambient_pressure, const EquilibriumOptions& options) {
+  Potential U(envelope, &gas, ambient_pressure);
+  const Vertices& X0 = envelope.rest.V();
+  const Eigen::RowVector3d c = X0.colwise().mean();
+
+  // 1. Uniform scaling: march s up from 1 until dU/ds changes sign, then bisect.
+  double lo = 1.0, hi = 1.0;
+  double slope_lo = scaling_slope(U, X0, c, lo);
+  if (slope_lo < 0) {
+    bool bracketed = false;
+    for (int step = 0; step < 2000 && !bracketed; ++step) {
+      hi = lo * 1.01;
+      const double slope_hi = scaling_slope(U, X0, c, hi);
+      if (slope_hi >= 0) bracketed = true;
+      else lo = hi;
+    }
+    if (!bracketed)
+      throw SolverDiverged("no static equilibrium: the gas (" + std::to_string(gas.moles) +
+                           " mol) keeps expanding the envelope past 400x its rest size; use less gas "
+                           "or stiffer rubber");
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (scaling_slope(U, X0, c, mid) < 0 ? lo : hi) = mid;
+    }
+  } else {
+    // Under-filled: shrink instead.
+    for (int step = 0; step < 2000; ++step) {
+      lo = hi / 1.01;
+      if (scaling_slope(U, X0, c, lo) <= 0) break;
+      hi = lo;
+    }
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (scaling_slope(U, X0, c, mid) < 0 ? lo : hi) = mid;
+    }
+  }
+  const double s = 0.5 * (lo + hi);
+  Vertices X = (X0.rowwise() - c) * s;
+  X.rowwise() += c;
+
+  // 2. Newton–CG in all coordinates. The tolerance is relative to the force scale at the
+  // solution; the uniform-scaling guess is close to it.
+  EquilibriumResult r;
+  PotentialObjective f(U);
+  NewtonOptions no;
+  no.remove_translation = true;
+  no.max_iterations = options.max_iterations;
+  double scale = spring_force_scale(envelope, X);
+  for (int round = 0; round < 3; ++round) {
+    no.gradient_tolerance = options.tolerance * scale;
+    const NewtonResult nr = minimize_newton(f, X, no);
+    r.iterations += nr.iterations;
+    r.cg_iterations += nr.cg_iterations;
+    r.gradient_norm = nr.gradient_norm;
+    const double new_scale = spring_force_scale(envelope, X);
+    const bool same_scale = std::abs(new_scale - scale) <= 0.01 * scale;
+    scale = new_scale;
+    r.converged = nr.gradient_norm <= options.tolerance * scale;
+    if (r.converged && same_scale) break;
+  }
+  r.force_scale = scale;
+  r.X = X;
+  r.volume = enclosed_volume(X, envelope.rest.F());
+  r.pressure = gas.pressure(r.volume);
+  r.gauge = r.pressure - ambient_pressure;
+  r.stretch = std::cbrt(r.volume / envelope.rest_volume);
+  r.max_stretch = max_stretch(envelope.rest.edges(), envelope.rest.rest_lengths(), X, nullptr);
+  if (!r.converged)
+    throw SolverDiverged("the static solver stopped after " + std::to_string(r.iterations) +
+                         " Newton iterations with |grad U| = " + std::to_string(r.gradient_norm) +
+                         " N (force scale " + std::to_string(scale) +
+                         " N): the equilibrium may be unstable (past the pressure peak); reduce the fill");
+  return r;
+}
+
+}  // namespace balloon

@@ -1,0 +1,109 @@
+#include "balloon/physics/newton.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace balloon {
+namespace {
+
+using Vec = Eigen::Map<Eigen::VectorXd>;
+
+Vec flat(Vertices& X) { return Vec(X.data(), X.size()); }
+
+double max_row_norm(const Vertices& G) { return G.rows() ? G.rowwise().norm().maxCoeff() : 0.0; }
+
+void remove_mean(Vertices& P) { P.rowwise() -= P.colwise().mean(); }
+
+/// Preconditioned CG on H p = −g; returns the number of iterations.
+int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int max_iter,
+               bool remove_translation) {
+  const Eigen::Index n = G.size();
+  Eigen::VectorXd diag = f.hessian_diagonal();
+  const double floor = 1e-12 * std::max(diag.cwiseAbs().maxCoeff(), 1e-300);
+  Eigen::VectorXd inv = diag.unaryExpr([floor](double d) { return 1.0 / std::max(d, floor); });
+
+  p.setZero(G.rows(), 3);
+  Vertices r = -G, z(G.rows(), 3), d(G.rows(), 3), Hd(G.rows(), 3);
+  if (remove_translation) remove_mean(r);
+  flat(z) = inv.cwiseProduct(flat(r));
+  d = z;
+  double rz = flat(r).dot(flat(z));
+  const double r0 = flat(r).norm();
+  int it = 0;
+  for (; it < max_iter; ++it) {
+    f.hessian_times(d, Hd);
+    if (remove_translation) remove_mean(Hd);
+    const double dHd = flat(d).dot(flat(Hd));
+    if (!(dHd > 0)) {
+      if (it == 0) flat(p) = flat(z);  // negative curvature at once: preconditioned descent
+      break;
+    }
+    const double alpha = rz / dHd;
+    flat(p) += alpha * flat(d);
+    flat(r) -= alpha * flat(Hd);
+    if (flat(r).norm() <= rel_tol * r0) {
+      ++it;
+      break;
+    }
+    flat(z) = inv.cwiseProduct(flat(r));
+    const double rz_new = flat(r).dot(flat(z));
+    flat(d) = flat(z) + (rz_new / rz) * flat(d);
+    rz = rz_new;
+  }
+  (void)n;
+  if (remove_translation) remove_mean(p);
+  return it;
+}
+
+}  // namespace
+
+NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o) {
+  NewtonResult res;
+  Vertices G, Gt, Xt, p;
+  double fx = f.gradient(X, G);
+  const double g0 = std::max(max_row_norm(G), 1e-300);
+  for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
+    const double gn = max_row_norm(G);
+    if (!std::isfinite(gn)) break;
+    if (gn <= o.gradient_tolerance) {
+      res.converged = true;
+      break;
+    }
+    f.linearize(X);
+    const double eta = std::min(0.5, std::sqrt(gn / g0));
+    res.cg_iterations += solve_step(f, G, p, eta, o.max_cg_iterations, o.remove_translation);
+    double slope = flat(G).dot(flat(p));
+    if (!(slope < 0)) {  // not a descent direction: fall back to steepest descent
+      p = -G;
+      if (o.remove_translation) remove_mean(p);
+      slope = flat(G).dot(flat(p));
+      const double scale = gn > 0 ? 1e-3 / gn : 0.0;
+      p *= scale;
+      slope *= scale;
+    }
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 40; ++ls) {
+      Xt = X + alpha * p;
+      const double ft = f.gradient(Xt, Gt);
+      const bool finite = std::isfinite(ft) && all_finite(Gt);
+      const bool armijo = ft <= fx + 1e-4 * alpha * slope;
+      const bool flat_but_better =
+          std::abs(ft - fx) <= 1e-12 * std::max(1.0, std::abs(fx)) && max_row_norm(Gt) < gn;
+      if (finite && (armijo || flat_but_better)) {
+        X.swap(Xt);
+        G.swap(Gt);
+        fx = ft;
+        accepted = true;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    if (!accepted) break;
+  }
+  res.gradient_norm = max_row_norm(G);
+  res.value = fx;
+  return res;
+}
+
+}  // namespace balloon

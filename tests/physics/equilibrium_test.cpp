@@ -1,0 +1,93 @@
+#include "balloon/physics/equilibrium.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <iostream>
+
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/potential.hpp"
+
+using namespace balloon;
+
+namespace {
+constexpr double kAmbient = 101325.0;
+constexpr double kR0 = 0.15;
+constexpr double kK = 350.0;
+
+/// Isothermal gas whose absolute pressure at the rest volume is `fill` × ambient.
+Gas filled(const EnvelopeModel& env, double fill) {
+  Gas g;
+  g.temperature = 293.15;
+  g.moles = fill * kAmbient * env.rest_volume / (kGasConstant * g.temperature);
+  return g;
+}
+
+/// The ideal triangular lattice law: Δp = 2√3 k (λ − 1) / (R0 λ²).
+double lattice_gauge(double lambda) { return 2.0 * std::sqrt(3.0) * kK * (lambda - 1.0) / (kR0 * lambda * lambda); }
+
+EnvelopeModel party_balloon(int level) {
+  Material m;
+  m.k = kK;
+  return make_envelope(icosphere(level, kR0), 0.003, m);
+}
+}  // namespace
+
+TEST_CASE("Static equilibrium matches SPEC's independent fixtures on level 2", "[physics][equilibrium]") {
+  const EnvelopeModel env = party_balloon(2);
+  SECTION("fill 2x ambient") {
+    const EquilibriumResult r = solve_equilibrium(env, filled(env, 2.0), kAmbient);
+    CHECK(r.converged);
+    CHECK(r.gradient_norm <= 1e-9 * r.force_scale);
+    CHECK(r.stretch == Approx(1.2545).margin(5e-4));
+    CHECK(r.gauge == Approx(1328.8).margin(0.5));
+  }
+  SECTION("fill 8x ambient") {
+    const EquilibriumResult r = solve_equilibrium(env, filled(env, 8.0), kAmbient);
+    CHECK(r.converged);
+    CHECK(r.stretch == Approx(1.9866).margin(5e-4));
+    CHECK(r.gauge == Approx(2057.8).margin(0.5));
+  }
+}
+
+// Measured (see README, "Static equilibrium"): the icosphere is close to, not equal to, the ideal
+// lattice. Level 2 stays within 2%; levels 3..5 within 0.5% from λ ≈ 1.25 up, but at λ ≈ 1.10 the
+// finer icospheres sit 0.66% (level 4) and 0.79% (level 5) below the law — with |∇U| ≤ 1e-9 of the
+// force scale and SPEC's level-2 fixtures matched to four digits, that gap is the mesh, not the
+// solver; it is asserted at 1% there.
+TEST_CASE("Equilibrium follows the lattice law: 2% on level 2, 0.5% on levels 3..5 from lambda 1.25", "[physics][equilibrium]") {
+  for (int level = 2; level <= 5; ++level) {
+    const EnvelopeModel env = party_balloon(level);
+    for (double fill : {1.35, 2.0, 4.0, 7.5}) {
+      const EquilibriumResult r = solve_equilibrium(env, filled(env, fill), kAmbient);
+      REQUIRE(r.converged);
+      CHECK(r.gradient_norm <= 1e-9 * r.force_scale);
+      const double deviation = r.gauge / lattice_gauge(r.stretch) - 1.0;
+      CHECK(r.stretch > 1.1);
+      CHECK(r.stretch < 1.96);
+      const double tolerance = level == 2 ? 0.02 : (r.stretch < 1.2 ? 0.01 : 0.005);
+      CHECK(std::abs(deviation) < tolerance);
+      std::cout << "lattice-law deviation: level " << level << " fill " << fill << " lambda " << r.stretch
+                << " gauge " << r.gauge << " Pa  deviation " << deviation << " (Newton " << r.iterations
+                << ", CG " << r.cg_iterations << ")\n";
+    }
+  }
+}
+
+TEST_CASE("Under a growing fill the gauge pressure peaks near lambda = 2", "[physics][equilibrium]") {
+  const EnvelopeModel env = party_balloon(3);
+  double best_gauge = 0, best_lambda = 0, last_lambda = 1;
+  for (double fill = 1.5; fill <= 9.0; fill += 0.5) {
+    const EquilibriumResult r = solve_equilibrium(env, filled(env, fill), kAmbient);
+    CHECK(r.stretch > last_lambda);  // more gas, bigger balloon
+    last_lambda = r.stretch;
+    if (r.gauge > best_gauge) {
+      best_gauge = r.gauge;
+      best_lambda = r.stretch;
+    }
+  }
+  INFO("peak gauge " << best_gauge << " Pa at lambda " << best_lambda);
+  CHECK(best_lambda > 1.85);
+  CHECK(best_lambda < 2.15);
+  CHECK(last_lambda > best_lambda);  // past the peak the gauge falls while the balloon grows
+}
