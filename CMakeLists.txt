@@ -78,6 +78,8 @@ add_library(balloon_physics STATIC
   src/physics/potential.cpp
   src/physics/newton.cpp
   src/physics/equilibrium.cpp
+  src/physics/drag.cpp
+  src/physics/simulation.cpp
 )
 target_include_directories(balloon_physics PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_physics PUBLIC balloon_geometry)

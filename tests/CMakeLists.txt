@@ -35,6 +35,8 @@ catch_discover_tests(io_tests
 add_executable(physics_tests
   physics/potential_test.cpp
   physics/equilibrium_test.cpp
+  physics/atmosphere_test.cpp
+  physics/simulation_test.cpp
 )
 target_link_libraries(physics_tests PRIVATE balloon_test_main balloon_physics balloon_geometry)
 target_compile_options(physics_tests PRIVATE ${BALLOON_WARNINGS})

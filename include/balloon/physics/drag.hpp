@@ -1,0 +1,40 @@
+#pragma once
+/// \file drag.hpp
+/// Drag area A⊥ of the envelope seen along a flow direction, behind one interface for every
+/// method: the equal-volume sphere, the face projection, and (geometry/silhouette) Embree's
+/// silhouette.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "balloon/geometry/tri_mesh.hpp"
+
+namespace balloon {
+
+/// A way to compute the area the envelope presents to a flow along unit vector `dir`.
+class DragAreaMethod {
+ public:
+  virtual ~DragAreaMethod() = default;
+  /// Short name: "sphere", "projection", "silhouette".
+  virtual std::string name() const = 0;
+  /// A⊥ (m²) of the closed mesh (X #V by 3, F #F by 3) seen along `dir` (unit length).
+  virtual double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir) = 0;
+};
+
+/// π r² with r = (3 V / 4π)^(1/3): the equal-volume sphere (ignores shape and direction).
+double equal_volume_sphere_area(double volume);
+
+/// ½ Σ_f A_f |n_f · dir|: exact for convex shapes, overcounts concave ones (every layer the flow
+/// crosses is counted).
+double face_projection_area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir);
+
+std::unique_ptr<DragAreaMethod> make_sphere_area();
+std::unique_ptr<DragAreaMethod> make_projection_area();
+
+/// Drag force F = −½ C_d ρ |u| u A⊥ on a body moving with relative velocity u (m/s).
+inline Eigen::Vector3d drag_force(double cd, double rho, const Eigen::Vector3d& u, double area) {
+  return -0.5 * cd * rho * u.norm() * area * u;
+}
+
+}  // namespace balloon

@@ -1,0 +1,143 @@
+#pragma once
+/// \file simulation.hpp
+/// The dynamic simulation: state, forces, integrators, inflow, popping, divergence detection.
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/drag.hpp"
+#include "balloon/physics/envelope.hpp"
+#include "balloon/physics/gas.hpp"
+
+namespace balloon {
+
+enum class Integrator {
+  ExplicitEuler,    ///< x += h v, v += h a(x, v)   (gains energy at every dt: the note's method)
+  SymplecticEuler,  ///< v += h a(x, v), x += h v   (stable for h < 2/ω_max)
+  VelocityVerlet,   ///< half kick, drift, half kick (second order)
+  ImplicitEuler,    ///< backward Euler: minimises the incremental potential with Newton–CG
+};
+
+/// "explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler".
+std::string integrator_name(Integrator integrator);
+/// Parses those names; throws InvalidInput naming the choices otherwise.
+Integrator parse_integrator(const std::string& name);
+
+/// Everything that acts on the envelope besides its own springs and gas.
+struct Environment {
+  Eigen::Vector3d gravity{0.0, 0.0, -kStandardGravity};  ///< m/s²
+  Ambient ambient;                                        ///< air pressure and density
+  bool buoyancy = true;                                   ///< ρ_air g V, spread over vertices by mass
+  double drag_coefficient = 0.47;                         ///< C_d (sphere ≈ 0.47)
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();         ///< m/s
+};
+
+struct SimulationOptions {
+  Integrator integrator = Integrator::SymplecticEuler;
+  double dt = 1e-4;              ///< time step, s (one step may hold several substeps)
+  int substeps = 1;              ///< substeps per step: the integrator advances dt / substeps
+  double edge_damping = 0.0;     ///< c_e, N s/m: −c_e ((v_i − v_j)·ê) ê along every edge
+  double air_damping = 0.0;      ///< c_air, 1/s: −c_air m_i v_i on every vertex
+  double pop_stretch = 2.0;      ///< the envelope pops when some L/L0 exceeds this (> 1)
+  double inflow = 0.0;           ///< gas added, mol/s (isothermal gas only)
+  /// Newton tolerance of the implicit step, relative to the largest force on a vertex.
+  double implicit_tolerance = 1e-9;
+};
+
+/// The pop: when, where, how stretched.
+struct PopEvent {
+  double time = 0;
+  int edge = -1;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< midpoint of the edge, m
+  double stretch = 0;                                  ///< L/L0 of the edge
+  double strain = 0;                                   ///< (L − L0)/L0
+};
+
+/// What one state looks like, for the time series and the summary.
+struct Diagnostics {
+  double time = 0;
+  double volume = 0, area = 0;
+  double pressure = 0, gauge = 0;  ///< absolute and p − p_ambient, Pa
+  double moles = 0;
+  double max_strain = 0;           ///< max (L − L0)/L0
+  int max_strain_edge = -1;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< mass-weighted, m
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< mass-weighted, m/s
+  double drag_area = 0;            ///< A⊥ last used, m²
+  double kinetic = 0, potential = 0, gravity_energy = 0, energy = 0;  ///< J
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();  ///< Σ m_i v_i (envelope + gas), kg m/s
+};
+
+class Simulation {
+ public:
+  /// Takes the envelope at its rest shape, at rest, translated so its vertex centroid is at
+  /// `position` (world frame, z = altitude above sea level for the standard atmosphere).
+  /// Throws InvalidInput for non-physical options (dt ≤ 0, substeps < 1, pop_stretch ≤ 1,
+  /// negative damping, inflow with an adiabatic gas).
+  Simulation(EnvelopeModel envelope, Gas gas, Environment environment, SimulationOptions options,
+             const Eigen::Vector3d& position = Eigen::Vector3d::Zero());
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+
+  /// Replaces the drag-area method (default: equal-volume sphere).
+  void set_drag_area(std::unique_ptr<DragAreaMethod> method);
+
+  /// Advances one step (dt, in `substeps` substeps). Stops early at a pop. Throws SolverDiverged
+  /// (time, integrator, dt, stability limit 2/ω_max, what to change) when the state becomes
+  /// non-finite, the volume inverts, or the internal kinetic energy explodes; the state is left
+  /// as it was before the failing substep, so it holds no NaN.
+  void step();
+
+  /// Estimated stability limit 2/ω_max of explicit integrators at the current state (power
+  /// iteration on M⁻¹ K with K the stiffness of springs and gas), s.
+  double stability_limit() const;
+
+  Diagnostics diagnostics() const;
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  const Vertices& positions() const { return X_; }
+  const Vertices& velocities() const { return Vel_; }
+  const EnvelopeModel& envelope() const { return env_; }
+  const Gas& gas() const { return gas_; }
+  const SimulationOptions& options() const { return opt_; }
+  bool popped() const { return pop_.has_value(); }
+  const std::optional<PopEvent>& pop_event() const { return pop_; }
+  std::string drag_method() const;
+  int implicit_newton_iterations() const { return newton_iterations_; }
+  int implicit_cg_iterations() const { return cg_iterations_; }
+
+  /// Sets positions and velocities (e.g. to start from an equilibrium). #V by 3 each.
+  void set_state(const Vertices& X, const Vertices& Vel);
+
+ private:
+  void substep(double h);
+  void forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // all forces, N
+  void explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // non-potential
+  void implicit_step(double h);
+  void check(double h, const char* stage);
+  [[noreturn]] void diverge(double h, const std::string& why);
+  double ambient_pressure() const;
+  double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex
+  Eigen::Vector3d mass_centroid(const Vertices& X) const;
+
+  EnvelopeModel env_;
+  Gas gas_;
+  Environment envr_;
+  SimulationOptions opt_;
+  Vertices X_, Vel_, A_;    // positions, velocities, cached acceleration (Verlet)
+  bool have_acceleration_ = false;
+  Eigen::VectorXd inv_mass_;  // 1 / (m_i + gas share)
+  double time_ = 0;
+  long steps_ = 0;
+  std::optional<PopEvent> pop_;
+  std::unique_ptr<DragAreaMethod> drag_;
+  double last_drag_area_ = 0;
+  int newton_iterations_ = 0, cg_iterations_ = 0;
+  double budget_ = 0, last_internal_ = 0;  // divergence detection (check)
+  int growth_run_ = 0;
+};
+
+}  // namespace balloon

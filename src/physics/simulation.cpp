@@ -1,0 +1,413 @@
+#include "balloon/physics/simulation.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/physics/forces.hpp"
+#include "balloon/physics/newton.hpp"
+#include "balloon/physics/potential.hpp"
+
+namespace balloon {
+namespace {
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+/// The implicit Euler step as a minimisation over the new positions x:
+///   E(x) = 1/(2h²) (x − x̃)ᵀ M (x − x̃) + U(x) + 1/(2h) (x − x_n)ᵀ D (x − x_n),
+/// with x̃ = x_n + h v_n + h² M⁻¹ f_ext (gravity, buoyancy, drag, air damping, explicit) and D the
+/// edge damping at x_n. Its stationarity condition is backward Euler: M (v − v_n) = h f(x, v).
+struct ImplicitObjective : Objective {
+  Potential& U;
+  const Vertices& x_tilde;
+  const Vertices& x_n;
+  const Eigen::VectorXd& mass;  // per vertex
+  double h;
+  double c_edge;
+  const Edges& E;
+
+  ImplicitObjective(Potential& u, const Vertices& xt, const Vertices& xn, const Eigen::VectorXd& m,
+                    double step, double c, const Edges& edges)
+      : U(u), x_tilde(xt), x_n(xn), mass(m), h(step), c_edge(c), E(edges) {}
+
+  /// D P for the edge damping at x_n: per edge c ê êᵀ (P_i − P_j) on i, opposite on j.
+  void damping_times(const Vertices& P, Vertices& out) const {
+    if (c_edge == 0.0) return;
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const int i = E(e, 0), j = E(e, 1);
+      const Eigen::RowVector3d u = (x_n.row(j) - x_n.row(i)).normalized();
+      const Eigen::RowVector3d f = c_edge * u.dot(P.row(i) - P.row(j)) * u;
+      out.row(i) += f;
+      out.row(j) -= f;
+    }
+  }
+
+  double value(const Vertices& X) override {
+    const Vertices d = X - x_tilde;
+    double inertia = 0;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) inertia += mass(i) * d.row(i).squaredNorm();
+    Vertices dx = X - x_n, Ddx = Vertices::Zero(X.rows(), 3);
+    damping_times(dx, Ddx);
+    return inertia / (2 * h * h) + U.energy(X) + (dx.array() * Ddx.array()).sum() / (2 * h);
+  }
+  double gradient(const Vertices& X, Vertices& G) override {
+    double val = U.gradient(X, G);
+    const Vertices d = X - x_tilde;
+    double inertia = 0;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      G.row(i) += (mass(i) / (h * h)) * d.row(i);
+      inertia += mass(i) * d.row(i).squaredNorm();
+    }
+    Vertices dx = X - x_n, Ddx = Vertices::Zero(X.rows(), 3);
+    damping_times(dx, Ddx);
+    G += Ddx / h;
+    return val + inertia / (2 * h * h) + (dx.array() * Ddx.array()).sum() / (2 * h);
+  }
+  void linearize(const Vertices& X) override { U.linearize(X); }
+  void hessian_times(const Vertices& P, Vertices& out) override {
+    U.hessian_times(P, out);
+    for (Eigen::Index i = 0; i < P.rows(); ++i) out.row(i) += (mass(i) / (h * h)) * P.row(i);
+    Vertices DP = Vertices::Zero(P.rows(), 3);
+    damping_times(P, DP);
+    out += DP / h;
+  }
+  Eigen::VectorXd hessian_diagonal() override {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * mass.size());
+    U.add_hessian_diagonal(d);
+    for (Eigen::Index i = 0; i < mass.size(); ++i)
+      for (int k = 0; k < 3; ++k) d(3 * i + k) += mass(i) / (h * h);
+    return d;
+  }
+};
+
+}  // namespace
+
+std::string integrator_name(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::ExplicitEuler: return "explicit_euler";
+    case Integrator::SymplecticEuler: return "symplectic_euler";
+    case Integrator::VelocityVerlet: return "velocity_verlet";
+    case Integrator::ImplicitEuler: return "implicit_euler";
+  }
+  return "unknown";
+}
+
+Integrator parse_integrator(const std::string& name) {
+  for (Integrator i : {Integrator::ExplicitEuler, Integrator::SymplecticEuler,
+                       Integrator::VelocityVerlet, Integrator::ImplicitEuler})
+    if (integrator_name(i) == name) return i;
+  throw InvalidInput("unknown integrator '" + name +
+                     "': use explicit_euler, symplectic_euler, velocity_verlet or implicit_euler");
+}
+
+Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
+                       SimulationOptions options, const Eigen::Vector3d& position)
+    : env_(std::move(envelope)), gas_(gas), envr_(std::move(environment)), opt_(options) {
+  if (!(opt_.dt > 0) || !std::isfinite(opt_.dt))
+    throw InvalidInput("dt must be a positive number of seconds, got " + num(opt_.dt));
+  if (opt_.substeps < 1) throw InvalidInput("substeps must be at least 1, got " + std::to_string(opt_.substeps));
+  if (!(opt_.pop_stretch > 1.0))
+    throw InvalidInput("pop_stretch must exceed 1 (it is the L/L0 at which the rubber tears), got " + num(opt_.pop_stretch));
+  if (opt_.edge_damping < 0 || opt_.air_damping < 0) throw InvalidInput("damping must not be negative");
+  if (opt_.inflow < 0) throw InvalidInput("inflow must not be negative, got " + num(opt_.inflow));
+  if (opt_.inflow > 0 && gas_.law == Gas::Law::Adiabatic)
+    throw InvalidInput("an inflow needs an isothermal gas (the adiabatic law holds for a fixed amount)");
+  if (!(gas_.moles > 0)) throw InvalidInput("the envelope holds no gas (moles must be positive)");
+  X_ = env_.rest.V();
+  X_.rowwise() += (position - vertex_centroid(X_)).transpose();
+  Vel_ = Vertices::Zero(X_.rows(), 3);
+  drag_ = make_sphere_area();
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+
+void Simulation::set_drag_area(std::unique_ptr<DragAreaMethod> method) { drag_ = std::move(method); }
+std::string Simulation::drag_method() const { return drag_ ? drag_->name() : "none"; }
+
+void Simulation::set_state(const Vertices& X, const Vertices& Vel) {
+  if (X.rows() != X_.rows() || Vel.rows() != X_.rows())
+    throw InvalidInput("set_state: expected " + std::to_string(X_.rows()) + " vertices");
+  X_ = X;
+  Vel_ = Vel;
+  have_acceleration_ = false;
+}
+
+Eigen::Vector3d Simulation::mass_centroid(const Vertices& X) const {
+  return (X.transpose() * env_.weight);
+}
+
+double Simulation::force_scale(const Vertices& X) const {
+  const TriMesh& m = env_.rest;
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(m.num_vertices());
+  for (int e = 0; e < m.num_edges(); ++e) {
+    const int i = m.edges()(e, 0), j = m.edges()(e, 1);
+    const double f = std::abs(env_.stiffness(e) * ((X.row(j) - X.row(i)).norm() - m.rest_lengths()(e)));
+    sum(i) += f;
+    sum(j) += f;
+  }
+  if (!popped()) {
+    Vertices GV;
+    volume_gradient(m.F(), X, GV);
+    const double gauge = std::abs(gas_.pressure(enclosed_volume(X, m.F())) - ambient_pressure());
+    sum += gauge * GV.rowwise().norm();
+  }
+  return sum.maxCoeff();
+}
+
+double Simulation::ambient_pressure() const {
+  return envr_.ambient.at(mass_centroid(X_).z()).pressure;
+}
+
+void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out) {
+  // Gravity on envelope and gas, buoyancy, drag, air damping: everything but springs, gas
+  // pressure and edge damping, each spread over the vertices by mass.
+  const Eigen::Vector3d c = mass_centroid(X);
+  const AirState air = envr_.ambient.at(c.z());
+  const double V = enclosed_volume(X, env_.rest.F());
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  const double total_mass = env_.total_mass + gas_mass;
+  Eigen::Vector3d whole = total_mass * envr_.gravity;
+  if (envr_.buoyancy && !popped()) whole -= air.density * V * envr_.gravity;  // Archimedes
+  const Eigen::Vector3d v = Vel.transpose() * env_.weight;
+  const Eigen::Vector3d u = v - envr_.wind;
+  if (envr_.drag_coefficient > 0 && u.squaredNorm() > 0 && drag_) {
+    last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized());
+    whole += drag_force(envr_.drag_coefficient, air.density, u, last_drag_area_);
+  }
+  for (Eigen::Index i = 0; i < X.rows(); ++i) out.row(i) += env_.weight(i) * whole.transpose();
+  if (opt_.air_damping > 0) {
+    for (Eigen::Index i = 0; i < X.rows(); ++i)
+      out.row(i) -= opt_.air_damping * (env_.mass(i) + gas_mass * env_.weight(i)) * Vel.row(i);
+  }
+}
+
+void Simulation::forces(const Vertices& X, const Vertices& Vel, Vertices& out) {
+  Potential U(env_, popped() ? nullptr : &gas_, ambient_pressure());
+  U.gradient(X, out);
+  out = -out;
+  edge_damping_forces(env_.rest.edges(), opt_.edge_damping, X, Vel, out);
+  explicit_forces(X, Vel, out);
+}
+
+void Simulation::substep(double h) {
+  const Eigen::Index n = X_.rows();
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  inv_mass_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) inv_mass_(i) = 1.0 / (env_.mass(i) + gas_mass * env_.weight(i));
+  Vertices Fo(n, 3);
+  switch (opt_.integrator) {
+    case Integrator::ExplicitEuler:
+      forces(X_, Vel_, Fo);
+      X_ += h * Vel_;
+      Vel_ += h * (inv_mass_.asDiagonal() * Fo);
+      break;
+    case Integrator::SymplecticEuler:
+      forces(X_, Vel_, Fo);
+      Vel_ += h * (inv_mass_.asDiagonal() * Fo);
+      X_ += h * Vel_;
+      break;
+    case Integrator::VelocityVerlet:
+      if (!have_acceleration_) {
+        forces(X_, Vel_, Fo);
+        A_ = inv_mass_.asDiagonal() * Fo;
+      }
+      Vel_ += 0.5 * h * A_;
+      X_ += h * Vel_;
+      forces(X_, Vel_, Fo);  // velocity-dependent forces use the half-step velocity
+      A_ = inv_mass_.asDiagonal() * Fo;
+      Vel_ += 0.5 * h * A_;
+      have_acceleration_ = true;
+      break;
+    case Integrator::ImplicitEuler:
+      implicit_step(h);
+      break;
+  }
+  if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
+  time_ += h;
+}
+
+void Simulation::implicit_step(double h) {
+  const Eigen::Index n = X_.rows();
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  Eigen::VectorXd mass(n);
+  for (Eigen::Index i = 0; i < n; ++i) mass(i) = env_.mass(i) + gas_mass * env_.weight(i);
+  Vertices fext = Vertices::Zero(n, 3);
+  explicit_forces(X_, Vel_, fext);
+  Vertices x_tilde = X_ + h * Vel_ + (h * h) * (mass.cwiseInverse().asDiagonal() * fext);
+  Potential U(env_, popped() ? nullptr : &gas_, ambient_pressure());
+  const Vertices x_n = X_;
+  ImplicitObjective f(U, x_tilde, x_n, mass, h, opt_.edge_damping, env_.rest.edges());
+  // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
+  // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
+  double scale = force_scale(X_);
+  // Floor for an unloaded envelope at rest: k L0 of the stiffest spring (the force of a 100%
+  // strain), so the tolerance is a strain of implicit_tolerance.
+  for (Eigen::Index e = 0; e < env_.stiffness.size(); ++e)
+    scale = std::max(scale, env_.stiffness(e) * env_.rest.rest_lengths()(e));
+  for (Eigen::Index i = 0; i < n; ++i)
+    scale = std::max({scale, fext.row(i).norm(), mass(i) * Vel_.row(i).norm() / h});
+  NewtonOptions no;
+  no.gradient_tolerance = opt_.implicit_tolerance * std::max(scale, 1e-300);
+  no.max_iterations = 50;
+  Vertices X = x_tilde;  // the explicit prediction is a good start
+  const NewtonResult r = minimize_newton(f, X, no);
+  newton_iterations_ += r.iterations;
+  cg_iterations_ += r.cg_iterations;
+  if (!r.converged) diverge(h, "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) + " N after " + std::to_string(r.iterations) + " iterations)");
+  Vel_ = (X - x_n) / h;
+  X_ = std::move(X);
+}
+
+void Simulation::step() {
+  const double h = opt_.dt / opt_.substeps;
+  for (int s = 0; s < opt_.substeps; ++s) {
+    const Vertices X0 = X_, V0 = Vel_;
+    const double t0 = time_, n0 = gas_.moles;
+    try {
+      substep(h);
+      check(h, "substep");
+    } catch (const SolverDiverged&) {
+      X_ = X0;  // leave the last good state in place: no NaN reaches an output
+      Vel_ = V0;
+      time_ = t0;
+      gas_.moles = n0;
+      throw;
+    }
+    // Popping: the most stretched edge past pop_stretch.
+    if (!popped()) {
+      int edge = -1;
+      const double stretch = max_stretch(env_.rest.edges(), env_.rest.rest_lengths(), X_, &edge);
+      if (stretch > opt_.pop_stretch) {
+        PopEvent ev;
+        ev.time = time_;
+        ev.edge = edge;
+        ev.position = 0.5 * (X_.row(env_.rest.edges()(edge, 0)) + X_.row(env_.rest.edges()(edge, 1))).transpose();
+        ev.stretch = stretch;
+        ev.strain = stretch - 1.0;
+        pop_ = ev;
+        have_acceleration_ = false;
+        ++steps_;
+        return;
+      }
+    }
+  }
+  ++steps_;
+}
+
+void Simulation::check(double h, const char* stage) {
+  if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, std::string("a coordinate or velocity became non-finite (") + stage + ")");
+  const double V = enclosed_volume(X_, env_.rest.F());
+  if (!(V > 0)) diverge(h, "the enclosed volume inverted (" + num(V) + " m^3)");
+  // Kinetic energy of the motion relative to the centroid. Numerical instability shows as this
+  // energy multiplying step after step (by (hω)² per step beyond the limit), or growing past any
+  // physical budget: the most the gas ever held (max p V = n R T for an isothermal gas) plus
+  // the springs' initial energy.
+  const Eigen::Vector3d vc = Vel_.transpose() * env_.weight;
+  double internal = 0;
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  for (Eigen::Index i = 0; i < X_.rows(); ++i)
+    internal += 0.5 * (env_.mass(i) + gas_mass * env_.weight(i)) * (Vel_.row(i) - vc.transpose()).squaredNorm();
+  if (!popped()) budget_ = std::max(budget_, gas_.pressure(V) * V);
+  if (budget_ == 0.0)
+    budget_ = spring_energy(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, nullptr) + 1e-9;
+  const bool multiplying = internal > 2.0 * last_internal_ && internal > 1e-6 * budget_;
+  growth_run_ = multiplying ? growth_run_ + 1 : 0;
+  last_internal_ = internal;
+  if (growth_run_ >= 4)
+    diverge(h, "the kinetic energy of the envelope's internal motion more than doubled in each of 4 substeps (now " +
+                   num(internal) + " J)");
+  if (internal > 10.0 * budget_)
+    diverge(h, "the kinetic energy of the envelope's internal motion grew to " + num(internal) +
+                   " J, ten times more than the gas ever stored (" + num(budget_) + " J)");
+}
+
+void Simulation::diverge(double h, const std::string& why) {
+  double limit = 0;
+  try {
+    limit = stability_limit();
+  } catch (...) {
+  }
+  std::string msg = integrator_name(opt_.integrator) + " diverged at t = " + num(time_) + " s (step " +
+                    std::to_string(steps_) + "): " + why + ". Step h = " + num(h) + " s (dt " +
+                    num(opt_.dt) + " s / " + std::to_string(opt_.substeps) + " substeps)";
+  if (limit > 0) msg += "; the stability limit 2/omega_max of the stiffest mode is " + num(limit) + " s";
+  if (opt_.integrator == Integrator::ImplicitEuler)
+    msg += ". Use a smaller dt, more substeps, or more damping";
+  else if (limit > 0 && h > limit)
+    msg += ". Use h below the limit (dt " + num(0.8 * limit * opt_.substeps) + " s or substeps " +
+           std::to_string(static_cast<int>(std::ceil(opt_.dt / (0.8 * limit)))) +
+           "), or integrator implicit_euler";
+  else if (opt_.integrator == Integrator::ExplicitEuler)
+    msg += ". Explicit Euler gains energy at every dt: add damping, or use symplectic_euler or implicit_euler";
+  else
+    msg += ". Use a smaller dt, more damping, or integrator implicit_euler";
+  throw SolverDiverged(msg);
+}
+
+double Simulation::stability_limit() const {
+  // Power iteration for the largest eigenvalue of M^-1/2 K M^-1/2 (K: PSD stiffness of springs
+  // and gas at the current state).
+  Potential U(env_, popped() ? nullptr : &gas_, ambient_pressure());
+  U.linearize(X_);
+  const Eigen::Index n = X_.rows();
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  Eigen::VectorXd s(n);
+  for (Eigen::Index i = 0; i < n; ++i) s(i) = 1.0 / std::sqrt(env_.mass(i) + gas_mass * env_.weight(i));
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> n01;
+  Vertices q(n, 3), Kq(n, 3);
+  for (Eigen::Index i = 0; i < q.size(); ++i) q.data()[i] = n01(rng);
+  double lambda = 0;
+  for (int it = 0; it < 100; ++it) {
+    q /= std::sqrt((q.array() * q.array()).sum());
+    Vertices p = s.asDiagonal() * q;
+    U.hessian_times(p, Kq, /*psd=*/true);
+    Vertices y = s.asDiagonal() * Kq;
+    const double next = (y.array() * q.array()).sum();
+    q = y;
+    if (it > 10 && std::abs(next - lambda) <= 1e-4 * next) {
+      lambda = next;
+      break;
+    }
+    lambda = next;
+  }
+  return lambda > 0 ? 2.0 / std::sqrt(lambda) : 0.0;
+}
+
+Diagnostics Simulation::diagnostics() const {
+  Diagnostics d;
+  d.time = time_;
+  const MeshMeasures m = measure(X_, env_.rest.F());
+  d.volume = m.volume;
+  d.area = m.area;
+  const double p_amb = ambient_pressure();
+  d.pressure = popped() ? p_amb : gas_.pressure(m.volume);
+  d.gauge = d.pressure - p_amb;
+  d.moles = popped() ? 0.0 : gas_.moles;
+  d.max_strain = max_stretch(env_.rest.edges(), env_.rest.rest_lengths(), X_, &d.max_strain_edge) - 1.0;
+  d.centroid = mass_centroid(X_);
+  d.velocity = Vel_.transpose() * env_.weight;
+  d.drag_area = last_drag_area_;
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  for (Eigen::Index i = 0; i < X_.rows(); ++i) {
+    const double mi = env_.mass(i) + gas_mass * env_.weight(i);
+    d.kinetic += 0.5 * mi * Vel_.row(i).squaredNorm();
+    d.momentum += mi * Vel_.row(i).transpose();
+    d.gravity_energy -= mi * envr_.gravity.dot(X_.row(i).transpose());
+  }
+  Potential U(env_, popped() ? nullptr : &gas_, p_amb);
+  d.potential = U.energy(X_);
+  d.energy = d.kinetic + d.potential + d.gravity_energy;
+  return d;
+}
+
+}  // namespace balloon

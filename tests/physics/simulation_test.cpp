@@ -1,0 +1,283 @@
+#include "balloon/physics/simulation.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <iostream>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/physics/equilibrium.hpp"
+#include "balloon/physics/forces.hpp"
+#include "balloon/physics/potential.hpp"
+
+using namespace balloon;
+
+namespace {
+constexpr double kAmbient = 101325.0;
+
+EnvelopeModel balloon_model(int level, double k, double mass = 0.003) {
+  Material m;
+  m.k = k;
+  return make_envelope(icosphere(level, 0.15), mass, m);
+}
+
+Gas fill(const EnvelopeModel& env, double times_ambient) {
+  Gas g;
+  g.temperature = 293.15;
+  g.moles = times_ambient * kAmbient * env.rest_volume / (kGasConstant * g.temperature);
+  return g;
+}
+
+/// No gravity, buoyancy, drag or wind: the envelope alone with its gas.
+Environment isolated() {
+  Environment e;
+  e.gravity.setZero();
+  e.buoyancy = false;
+  e.drag_coefficient = 0;
+  e.ambient.constant.pressure = kAmbient;
+  return e;
+}
+
+/// A simulation started at the static equilibrium, breathing: every vertex pushed out by 2%.
+Simulation breathing(const EnvelopeModel& env, const Gas& gas, const SimulationOptions& o,
+                     double* equilibrium_energy = nullptr, double* limit = nullptr) {
+  const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+  Simulation sim(env, gas, isolated(), o);
+  const Eigen::RowVector3d c = eq.X.colwise().mean();
+  Vertices X = eq.X;
+  X.rowwise() -= c;
+  X *= 1.02;
+  X.rowwise() += c;
+  sim.set_state(X, Vertices::Zero(X.rows(), 3));
+  if (equilibrium_energy) *equilibrium_energy = Potential(env, &gas, kAmbient).energy(eq.X);
+  if (limit) *limit = sim.stability_limit();
+  return sim;
+}
+}  // namespace
+
+// Symplectic Euler conserves a shadow energy; the true energy oscillates around it by about
+// h ω / 2 of the oscillation energy (ω of the excited mode; here the gas-stiffened breathing mode
+// is the stiffest). So 1% needs h ω below 0.02, i.e. dt below 0.01 × (2/ω_max); at 0.5 × the limit the
+// same run is stable but swings by ~50%. Measured: 1.03% at 0.01 × the limit, so the test runs at
+// 0.005 ×. What must not happen is drift: the error stays bounded.
+TEST_CASE("Undamped symplectic Euler below the stability limit conserves energy to 1% over 1e4 steps", "[physics][dynamics]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 2.0);
+  double U_eq = 0, limit = 0;
+  SimulationOptions o;
+  o.integrator = Integrator::SymplecticEuler;
+  breathing(env, gas, o, &U_eq, &limit);
+  o.dt = 0.005 * limit;
+  Simulation sim = breathing(env, gas, o);
+  const double E0 = sim.diagnostics().energy;
+  const double available = E0 - U_eq;  // the energy that sloshes between springs, gas and motion
+  REQUIRE(available > 0);
+  double worst = 0, worst_first = 0, worst_last = 0, max_kinetic = 0;
+  for (int s = 0; s < 10000; ++s) {
+    sim.step();
+    const Diagnostics d = sim.diagnostics();
+    const double err = std::abs(d.energy - E0);
+    worst = std::max(worst, err);
+    if (s < 2000) worst_first = std::max(worst_first, err);
+    if (s >= 8000) worst_last = std::max(worst_last, err);
+    max_kinetic = std::max(max_kinetic, d.kinetic);
+  }
+  INFO("limit " << limit << " s, dt " << o.dt << " s, worst |E - E0| " << worst << " J of " << available
+                << " J; first fifth " << worst_first << ", last fifth " << worst_last);
+  CHECK(max_kinetic > 0.5 * available);  // it really oscillated
+  CHECK(worst < 0.01 * available);
+  CHECK(worst_last < 1.5 * worst_first);  // bounded, no drift
+}
+
+TEST_CASE("Undamped explicit Euler gains energy at every dt", "[physics][dynamics]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 2.0);
+  double U_eq = 0, limit = 0;
+  SimulationOptions o;
+  o.integrator = Integrator::ExplicitEuler;
+  breathing(env, gas, o, &U_eq, &limit);
+  for (double fraction : {0.5, 0.2, 0.1, 0.05, 0.02}) {
+    o.dt = fraction * limit;
+    Simulation sim = breathing(env, gas, o);
+    const double E0 = sim.diagnostics().energy;
+    // Sample every few steps over a short, equal simulated time (explicit Euler's growth
+    // eventually becomes a divergence; before that it is a steady gain).
+    const int steps = static_cast<int>(std::ceil(2.0 * limit / o.dt));
+    double last = E0;
+    int rises = 0;
+    for (int s = 0; s < steps; ++s) {
+      sim.step();
+      const double E = sim.diagnostics().energy;
+      rises += E > last;
+      last = E;
+    }
+    INFO("dt = " << fraction << " x limit: E0 " << E0 << ", after " << steps << " steps " << last);
+    CHECK(last > E0);
+    CHECK(rises == steps);  // it gains at every single step
+  }
+}
+
+TEST_CASE("With no external force, momentum stays zero and isothermal pV stays nRT", "[physics][dynamics]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 3.0);
+  SimulationOptions o;
+  o.integrator = Integrator::SymplecticEuler;
+  double limit = 0;
+  breathing(env, gas, o, nullptr, &limit);
+  o.dt = 0.5 * limit;
+  o.edge_damping = 0.002;
+  Simulation sim = breathing(env, gas, o);
+  const double nRT = gas.moles * kGasConstant * gas.temperature;
+  double worst_p = 0, worst_pv = 0, scale_p = 0;
+  for (int s = 0; s < 3000; ++s) {
+    sim.step();
+    const Diagnostics d = sim.diagnostics();
+    double mv = 0;  // Σ m |v|, the scale of momentum rounding
+    for (Eigen::Index i = 0; i < sim.velocities().rows(); ++i)
+      mv += (env.mass(i) + gas.mass() * env.weight(i)) * sim.velocities().row(i).norm();
+    worst_p = std::max(worst_p, d.momentum.norm());
+    scale_p = std::max(scale_p, mv);
+    // p from the gas law, V measured from the mesh independently.
+    const double V = enclosed_volume(sim.positions(), env.rest.F());
+    worst_pv = std::max(worst_pv, std::abs(d.pressure * V / nRT - 1.0));
+  }
+  INFO("worst |momentum| " << worst_p << " against sum m|v| " << scale_p);
+  CHECK(scale_p > 0);
+  CHECK(worst_p < 1e-12 * scale_p);
+  CHECK(worst_pv < 1e-12);
+}
+
+TEST_CASE("A damped dynamic run settles to the static equilibrium volume within 1e-6", "[physics][dynamics]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 2.0);
+  const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+  SECTION("implicit Euler") {
+    SimulationOptions o;
+    o.integrator = Integrator::ImplicitEuler;
+    o.dt = 2e-3;
+    o.edge_damping = 0.02;
+    Simulation sim = breathing(env, gas, o);
+    for (int s = 0; s < 400; ++s) sim.step();
+    const double V = sim.diagnostics().volume;
+    INFO("implicit: V " << V << ", static " << eq.volume);
+    CHECK(std::abs(V / eq.volume - 1.0) < 1e-6);
+  }
+  SECTION("symplectic Euler with damping") {
+    SimulationOptions o;
+    o.integrator = Integrator::SymplecticEuler;
+    double limit = 0;
+    breathing(env, gas, o, nullptr, &limit);
+    o.dt = 0.5 * limit;
+    o.edge_damping = 0.002;  // explicit damping must stay well below m / h
+    o.air_damping = 30;
+    Simulation sim = breathing(env, gas, o);
+    const int steps = static_cast<int>(2.0 / o.dt);
+    for (int s = 0; s < steps; ++s) sim.step();
+    const double V = sim.diagnostics().volume;
+    INFO("symplectic: V " << V << ", static " << eq.volume << " after " << steps << " steps");
+    CHECK(std::abs(V / eq.volume - 1.0) < 1e-6);
+  }
+}
+
+TEST_CASE("A stiff balloon released in still air reaches the analytic terminal velocity within 1%", "[physics][dynamics]") {
+  // Helium in a stiff envelope: lift (ρ V − m) g balances drag ½ C_d ρ v² π r².
+  const EnvelopeModel env = balloon_model(2, 20000, 0.004);
+  Gas gas = fill(env, 1.05);
+  gas.molar_mass = 0.0040026;
+  Environment e;
+  e.ambient.constant = AirState{kAmbient, 288.15, 1.225};
+  e.drag_coefficient = 0.47;
+  SimulationOptions o;
+  o.integrator = Integrator::ImplicitEuler;
+  o.dt = 2e-3;
+  o.edge_damping = 0.1;
+  Simulation sim(env, gas, e, o);
+  for (int s = 0; s < 3000; ++s) sim.step();  // 6 s: many time constants
+  const Diagnostics d = sim.diagnostics();
+  const double rho = 1.225, g = kStandardGravity;
+  const double lift = (rho * d.volume - env.total_mass - gas.mass()) * g;
+  REQUIRE(lift > 0);
+  const double area = equal_volume_sphere_area(d.volume);
+  const double v_terminal = std::sqrt(2.0 * lift / (0.47 * rho * area));
+  INFO("terminal velocity: simulated " << d.velocity.z() << " m/s, analytic " << v_terminal << " m/s");
+  CHECK(d.velocity.z() == Approx(v_terminal).epsilon(0.01));
+  CHECK(std::abs(d.velocity.x()) < 1e-6);
+}
+
+TEST_CASE("An inflow run pops at the most stretched edge", "[physics][dynamics][pop]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  Gas gas = fill(env, 1.0);
+  SimulationOptions o;
+  o.integrator = Integrator::ImplicitEuler;
+  o.dt = 2e-3;
+  o.edge_damping = 0.05;
+  o.inflow = 2.0;  // mol/s
+  o.pop_stretch = 1.8;
+  Simulation sim(env, gas, isolated(), o);
+  int steps = 0;
+  while (!sim.popped() && steps < 5000) {
+    sim.step();
+    ++steps;
+  }
+  REQUIRE(sim.popped());
+  const PopEvent& ev = *sim.pop_event();
+  // Independently: the edge with the largest L/L0 at the pop.
+  const Edges& E = env.rest.edges();
+  int best = -1;
+  double best_stretch = 0;
+  for (int e = 0; e < E.rows(); ++e) {
+    const double s = (sim.positions().row(E(e, 1)) - sim.positions().row(E(e, 0))).norm() / env.rest.rest_lengths()(e);
+    if (s > best_stretch) {
+      best_stretch = s;
+      best = e;
+    }
+  }
+  CHECK(ev.edge == best);
+  CHECK(ev.stretch == Approx(best_stretch));
+  CHECK(ev.stretch > 1.8);
+  CHECK(ev.strain == Approx(ev.stretch - 1.0));
+  CHECK(ev.time == Approx(sim.time()));
+}
+
+TEST_CASE("Explicit Euler at 10x its stability limit stops with the divergence message", "[physics][dynamics]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 2.0);
+  double limit = 0;
+  SimulationOptions o;
+  o.integrator = Integrator::ExplicitEuler;
+  breathing(env, gas, o, nullptr, &limit);
+  o.dt = 10 * limit;
+  Simulation sim = breathing(env, gas, o);
+  std::string message;
+  try {
+    for (int s = 0; s < 100000; ++s) sim.step();
+  } catch (const SolverDiverged& e) {
+    message = e.what();
+  }
+  INFO(message);
+  CHECK_THAT(message, Catch::Contains("explicit_euler diverged") && Catch::Contains("stability limit") &&
+                          Catch::Contains("implicit_euler"));
+  CHECK(all_finite(sim.positions()));
+  CHECK(all_finite(sim.velocities()));
+  CHECK_FALSE(sim.popped());  // an explosion is not a pop
+}
+
+TEST_CASE("Simulation rejects non-physical options", "[physics][dynamics]") {
+  const EnvelopeModel env = balloon_model(1, 350);
+  const Gas gas = fill(env, 2.0);
+  SimulationOptions o;
+  o.dt = 0;
+  CHECK_THROWS_AS(Simulation(env, gas, isolated(), o), InvalidInput);
+  o = {};
+  o.pop_stretch = 1.0;
+  CHECK_THROWS_WITH(Simulation(env, gas, isolated(), o), Catch::Contains("pop_stretch"));
+  o = {};
+  o.substeps = 0;
+  CHECK_THROWS_AS(Simulation(env, gas, isolated(), o), InvalidInput);
+  Gas adiabatic = gas;
+  adiabatic.law = Gas::Law::Adiabatic;
+  o = {};
+  o.inflow = 1;
+  CHECK_THROWS_WITH(Simulation(env, adiabatic, isolated(), o), Catch::Contains("isothermal"));
+}
