@@ -64,9 +64,11 @@ add_library(balloon_io STATIC
   src/io/assimp_reader.cpp
   src/io/import.cpp
   src/io/export.cpp
+  src/io/scene.cpp
+  src/io/runner.cpp
 )
 target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(balloon_io PUBLIC balloon_geometry PRIVATE assimp::assimp)
+target_link_libraries(balloon_io PUBLIC balloon_physics balloon_geometry PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
 target_compile_options(balloon_io PRIVATE ${BALLOON_WARNINGS})
 
 # --- balloon_physics: envelope model, gas, atmosphere, forces, solvers --------------------------
@@ -89,6 +91,7 @@ target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS})
 add_executable(balloon
   src/cli/main.cpp
   src/cli/check_command.cpp
+  src/cli/simulate_command.cpp
 )
 target_include_directories(balloon PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon PRIVATE balloon_io balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)

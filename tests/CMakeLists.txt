@@ -24,6 +24,7 @@ add_executable(io_tests
   io/export_test.cpp
   io/import_test.cpp
   io/real_corpus_test.cpp
+  io/scene_test.cpp
 )
 target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json)
 target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
@@ -45,5 +46,6 @@ catch_discover_tests(physics_tests)
 # The command line, exercised as a user would (exit codes, messages).
 add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh
   $<TARGET_FILE:balloon> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli.simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
   $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})

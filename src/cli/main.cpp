@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "balloon 0.1.0");
   std::function<int()> run;
   balloon::cli::add_check_command(app, run);
+  balloon::cli::add_simulate_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
   } catch (const balloon::IoError& e) {
     std::cerr << "balloon: " << e.what() << "\n";
     return balloon::cli::kBadInput;
+  } catch (const balloon::SolverDiverged& e) {
+    std::cerr << "balloon: " << e.what() << "\n";
+    return balloon::cli::kFailure;
   } catch (const std::exception& e) {
     std::cerr << "balloon: internal error: " << e.what() << "\n";
     return balloon::cli::kFailure;

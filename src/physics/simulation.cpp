@@ -274,7 +274,7 @@ void Simulation::step() {
     const double t0 = time_, n0 = gas_.moles;
     try {
       substep(h);
-      check(h, "substep");
+      check(h, X0);
     } catch (const SolverDiverged&) {
       X_ = X0;  // leave the last good state in place: no NaN reaches an output
       Vel_ = V0;
@@ -303,8 +303,28 @@ void Simulation::step() {
   ++steps_;
 }
 
-void Simulation::check(double h, const char* stage) {
-  if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, std::string("a coordinate or velocity became non-finite (") + stage + ")");
+void Simulation::check(double h, const Vertices& before) {
+  if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, "a coordinate or velocity became non-finite");
+  // An edge whose length jumps by a tenth of its rest length in one substep is not being
+  // resolved in time: an unstable step looks like this long before it overflows (and must not be
+  // mistaken for a pop).
+  {
+    const Edges& E = env_.rest.edges();
+    double jump = 0;
+    int where = -1;
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const double now = (X_.row(E(e, 1)) - X_.row(E(e, 0))).norm();
+      const double was = (before.row(E(e, 1)) - before.row(E(e, 0))).norm();
+      const double d = std::abs(now - was) / env_.rest.rest_lengths()(e);
+      if (d > jump) {
+        jump = d;
+        where = static_cast<int>(e);
+      }
+    }
+    if (jump > 0.1)
+      diverge(h, "edge " + std::to_string(where) + " changed length by " + num(jump) +
+                     " of its rest length in one substep (more than 0.1)");
+  }
   const double V = enclosed_volume(X_, env_.rest.F());
   if (!(V > 0)) diverge(h, "the enclosed volume inverted (" + num(V) + " m^3)");
   // Kinetic energy of the motion relative to the centroid. Numerical instability shows as this

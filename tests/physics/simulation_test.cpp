@@ -125,7 +125,7 @@ TEST_CASE("With no external force, momentum stays zero and isothermal pV stays n
   o.integrator = Integrator::SymplecticEuler;
   double limit = 0;
   breathing(env, gas, o, nullptr, &limit);
-  o.dt = 0.5 * limit;
+  o.dt = 0.1 * limit;
   o.edge_damping = 0.002;
   Simulation sim = breathing(env, gas, o);
   const double nRT = gas.moles * kGasConstant * gas.temperature;

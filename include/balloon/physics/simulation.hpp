@@ -87,8 +87,9 @@ class Simulation {
 
   /// Advances one step (dt, in `substeps` substeps). Stops early at a pop. Throws SolverDiverged
   /// (time, integrator, dt, stability limit 2/ω_max, what to change) when the state becomes
-  /// non-finite, the volume inverts, or the internal kinetic energy explodes; the state is left
-  /// as it was before the failing substep, so it holds no NaN.
+  /// non-finite, the volume inverts, an edge length jumps by more than 0.1 L0 in one substep, or
+  /// the internal kinetic energy explodes; the state is left as it was before the failing
+  /// substep, so it holds no NaN.
   void step();
 
   /// Estimated stability limit 2/ω_max of explicit integrators at the current state (power
@@ -117,7 +118,7 @@ class Simulation {
   void forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // all forces, N
   void explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // non-potential
   void implicit_step(double h);
-  void check(double h, const char* stage);
+  void check(double h, const Vertices& before);
   [[noreturn]] void diverge(double h, const std::string& why);
   double ambient_pressure() const;
   double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex

@@ -1,0 +1,53 @@
+#pragma once
+/// \file runner.hpp
+/// Running a scene: the simulation loop with its outputs (summary.json, timeseries.csv, frames).
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "balloon/io/scene.hpp"
+#include "balloon/physics/simulation.hpp"
+
+namespace balloon {
+
+struct RunOptions {
+  std::string out_dir = "balloon-out";  ///< created if missing
+  /// Called every few steps with the fraction done (0..1) and the latest diagnostics.
+  std::function<void(double, const Diagnostics&)> progress;
+};
+
+/// What happened, as written to summary.json.
+struct RunSummary {
+  std::string status;        ///< "completed", "popped" or "diverged"
+  std::string message;       ///< divergence message, or ""
+  std::string scene;
+  std::string mesh;
+  long vertices = 0, faces = 0;
+  std::string integrator;
+  double dt = 0;
+  int substeps = 1;
+  double stability_limit = 0;  ///< 2/ω_max at the start, s
+  std::string drag_area;
+  long steps = 0;
+  double simulated_time = 0;   ///< s
+  double wall_time = 0;        ///< s
+  std::optional<PopEvent> pop;
+  double max_volume = 0, peak_gauge = 0, max_strain = 0;
+  Diagnostics final_state;
+  long frames = 0;
+  std::string out_dir;
+};
+
+/// Runs the scene to its duration (or its pop, or a divergence), writing under options.out_dir:
+/// summary.json, timeseries.csv (t, volume, area, pressure, gauge, moles, max strain, centroid,
+/// velocity, drag area, energy), and mesh frames every scene.frame_every steps (PLY with
+/// per-vertex strain, or OBJ). Every file is written whole (temporary + rename); a divergence
+/// still writes the summary and the series up to the last good state. Throws IoError if the
+/// output directory cannot be created or written, InvalidInput / IoError for a bad scene mesh.
+RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+/// A short report of the summary for the terminal.
+std::string format_report(const RunSummary& summary);
+
+}  // namespace balloon

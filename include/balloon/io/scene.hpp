@@ -1,0 +1,72 @@
+#pragma once
+/// \file scene.hpp
+/// Scenes: everything a run needs, read from JSON (schema in docs/scene.md), with defaults.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "balloon/io/export.hpp"
+#include "balloon/io/import.hpp"
+#include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/envelope.hpp"
+#include "balloon/physics/gas.hpp"
+#include "balloon/physics/simulation.hpp"
+
+namespace balloon {
+
+struct Scene {
+  std::string name = "party balloon";
+
+  // envelope
+  std::string mesh = "icosphere:3";   ///< "icosphere:LEVEL" or a mesh file (relative to the scene)
+  double radius = 0.15;               ///< icosphere radius, m
+  double scale = 1.0;                 ///< factor applied to a mesh file's coordinates (to metres)
+  ImportOptions import;               ///< weld / repair options for a mesh file
+  double envelope_mass = 0.004;       ///< kg
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< vertex centroid at start, m (z = altitude)
+  Material material;                  ///< k, or E and h
+
+  // gas
+  Gas gas;                            ///< law, temperature, gamma, molar mass (moles set from the fill)
+  enum class Fill { Overpressure, Moles } fill = Fill::Overpressure;
+  double fill_overpressure = 0.0;     ///< Pa above ambient at the rest shape
+  double fill_moles = 0.0;            ///< mol
+
+  // surroundings
+  Environment environment;
+  std::string drag_area = "sphere";   ///< sphere | projection | silhouette | auto
+
+  // solver
+  SimulationOptions solver;
+  double duration = 5.0;              ///< simulated time, s
+  bool stop_at_pop = true;            ///< false: the deflated envelope falls on until `duration`
+
+  // output
+  int frame_every = 0;                ///< write a mesh frame every N steps (0: none)
+  MeshFormat frame_format = MeshFormat::PlyBinary;
+  int series_every = 1;               ///< write a time-series row every N steps
+
+  /// Folder the scene file was in (mesh paths are relative to it); "" for built-in scenes.
+  std::string base_dir;
+};
+
+/// The built-in default scene: a latex party balloon (icosphere level 3, radius 0.15 m, 4 g,
+/// k = 300 N/m) filled with helium by a steady inflow until it pops, rising as it swells.
+Scene default_scene();
+
+/// Parses a scene from JSON text. Every key is optional (defaults above); unknown keys, wrong
+/// types and non-physical values are rejected. Throws InvalidInput naming `name`, the key's path
+/// ("gas.fill.overpressure") and the reason, or the line and column of a JSON syntax error.
+Scene parse_scene(const std::string& text, const std::string& name);
+
+/// Reads and parses a scene file. Throws IoError if it cannot be read, InvalidInput as above.
+Scene load_scene(const std::string& path);
+
+/// The scene as JSON text (every key, with its value): what `balloon simulate --print-scene` shows.
+std::string scene_to_json(const Scene& scene);
+
+/// The envelope mesh of a scene: an icosphere, or the imported file (scaled). Throws
+/// InvalidInput / IoError from the importer, naming the file.
+TriMesh scene_mesh(const Scene& scene, ImportReport* report = nullptr);
+
+}  // namespace balloon

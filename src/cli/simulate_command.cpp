@@ -1,0 +1,61 @@
+// `balloon simulate [SCENE.json]`: run a scene (or the built-in default) and write its outputs.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
+#include "balloon/errors.hpp"
+#include "balloon/io/runner.hpp"
+#include "balloon/io/scene.hpp"
+#include "cli/commands.hpp"
+
+namespace balloon::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string scene;
+  std::string out = "balloon-out";
+  bool quiet = false;
+  bool print_scene = false;
+};
+
+int run_simulate(const SimulateArgs& args) {
+  const Scene scene = args.scene.empty() ? default_scene() : load_scene(args.scene);
+  if (args.print_scene) {
+    std::cout << scene_to_json(scene) << "\n";
+    return kOk;
+  }
+  RunOptions ro;
+  ro.out_dir = args.out;
+  const bool bar = !args.quiet && ::isatty(2);
+  if (bar) {
+    ro.progress = [](double fraction, const Diagnostics& d) {
+      const int width = 30, filled = static_cast<int>(fraction * width);
+      std::fprintf(stderr, "\r[%.*s%.*s] %3.0f%%  t %.3f s  V %.4g m^3  gauge %.4g Pa  strain %.3f  z %.3f m ",
+                   filled, "##############################", width - filled, "..............................",
+                   100 * fraction, d.time, d.volume, d.gauge, d.max_strain, d.centroid.z());
+      std::fflush(stderr);
+    };
+  }
+  const RunSummary s = run_scene(scene, ro);
+  if (bar) std::fprintf(stderr, "\r%*s\r", 110, "");
+  if (!args.quiet) std::cout << format_report(s);
+  return s.status == "diverged" ? kFailure : kOk;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, std::function<int()>& run) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run a scene (default: the built-in party balloon) and write its outputs");
+  cmd->add_option("scene", args->scene, "Scene file (JSON; see docs/scene.md). Omit for the default scene");
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "No progress bar and no report");
+  cmd->add_flag("--print-scene", args->print_scene, "Print the scene with every default filled in, and exit");
+  cmd->callback([args, &run] { run = [args] { return run_simulate(*args); }; });
+}
+
+}  // namespace balloon::cli

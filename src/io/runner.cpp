@@ -1,0 +1,217 @@
+#include "balloon/io/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/io/export.hpp"
+
+namespace balloon {
+namespace {
+
+std::string csv_header() {
+  return "t,volume,area,pressure,gauge,moles,max_strain,cx,cy,cz,vx,vy,vz,drag_area,energy\n";
+}
+
+void csv_row(std::string& out, const Diagnostics& d) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g\n", d.time,
+                d.volume, d.area, d.pressure, d.gauge, d.moles, d.max_strain, d.centroid.x(),
+                d.centroid.y(), d.centroid.z(), d.velocity.x(), d.velocity.y(), d.velocity.z(),
+                d.drag_area, d.energy);
+  out += buf;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string summary_json(const RunSummary& s) {
+  nlohmann::json j;
+  j["status"] = s.status;
+  j["message"] = s.message;
+  j["scene"] = s.scene;
+  j["envelope"] = {{"mesh", s.mesh}, {"vertices", s.vertices}, {"faces", s.faces}};
+  j["solver"] = {{"integrator", s.integrator},
+                 {"dt", s.dt},
+                 {"substeps", s.substeps},
+                 {"stability_limit", s.stability_limit},
+                 {"drag_area", s.drag_area}};
+  j["steps"] = s.steps;
+  j["simulated_time"] = s.simulated_time;
+  j["wall_time"] = s.wall_time;
+  if (s.pop) {
+    j["pop"] = {{"time", s.pop->time},
+                {"edge", s.pop->edge},
+                {"position", vec(s.pop->position)},
+                {"stretch", s.pop->stretch},
+                {"strain", s.pop->strain}};
+  } else {
+    j["pop"] = nullptr;
+  }
+  j["max_volume"] = s.max_volume;
+  j["peak_gauge_pressure"] = s.peak_gauge;
+  j["max_strain"] = s.max_strain;
+  const Diagnostics& d = s.final_state;
+  j["final"] = {{"time", d.time},
+                {"volume", d.volume},
+                {"area", d.area},
+                {"pressure", d.pressure},
+                {"gauge_pressure", d.gauge},
+                {"moles", d.moles},
+                {"altitude", d.centroid.z()},
+                {"centroid", vec(d.centroid)},
+                {"velocity", vec(d.velocity)},
+                {"speed", d.velocity.norm()},
+                {"max_strain", d.max_strain}};
+  j["frames"] = s.frames;
+  return j.dump(2) + "\n";
+}
+
+Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
+  Gas gas = scene.gas;
+  const AirState air = scene.environment.ambient.at(scene.position.z());
+  if (scene.fill == Scene::Fill::Moles) {
+    gas.moles = scene.fill_moles;
+  } else {
+    const double p = air.pressure + scene.fill_overpressure;
+    if (!(p > 0))
+      throw InvalidInput(scene.name + ": 'gas.fill.overpressure' " + std::to_string(scene.fill_overpressure) +
+                         " Pa leaves no positive absolute pressure (ambient " + std::to_string(air.pressure) + " Pa)");
+    gas.moles = p * env.rest_volume / (kGasConstant * gas.temperature);
+  }
+  if (gas.moles <= 0) gas.moles = 1e-9;  // an empty envelope waiting for its inflow
+  if (gas.law == Gas::Law::Adiabatic) {
+    // Anchor p V^γ at the fill: the pressure the isothermal law gives at the rest volume.
+    Gas iso = gas;
+    iso.law = Gas::Law::Isothermal;
+    gas.anchor_adiabatic(iso.pressure(env.rest_volume), env.rest_volume);
+  }
+  return gas;
+}
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  namespace fs = std::filesystem;
+  const auto t_start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir))
+    throw IoError(options.out_dir + ": cannot create the output directory (" + ec.message() + ")");
+
+  TriMesh mesh = scene_mesh(scene);
+  EnvelopeModel env = make_envelope(std::move(mesh), scene.envelope_mass, scene.material);
+  const Gas gas = scene_gas(scene, env);
+  Simulation sim(env, gas, scene.environment, scene.solver, scene.position);
+  if (scene.drag_area == "projection") sim.set_drag_area(make_projection_area());
+  else if (scene.drag_area == "silhouette")
+    throw InvalidInput(scene.name + ": 'drag.area' \"silhouette\" needs the Embree silhouette, which this build does not have yet; use sphere or projection");
+  // "sphere" and "auto" use the equal-volume sphere for now.
+
+  RunSummary s;
+  s.scene = scene.name;
+  s.mesh = scene.mesh;
+  s.vertices = env.rest.num_vertices();
+  s.faces = env.rest.num_faces();
+  s.integrator = integrator_name(scene.solver.integrator);
+  s.dt = scene.solver.dt;
+  s.substeps = scene.solver.substeps;
+  s.stability_limit = sim.stability_limit();
+  s.drag_area = sim.drag_method();
+  s.out_dir = options.out_dir;
+
+  std::string series = csv_header();
+  auto record = [&](const Diagnostics& d) {
+    s.max_volume = std::max(s.max_volume, d.volume);
+    s.peak_gauge = std::max(s.peak_gauge, d.gauge);
+    s.max_strain = std::max(s.max_strain, d.max_strain);
+  };
+  auto write_frame = [&]() {
+    const Eigen::VectorXd strain = vertex_max_of_edges(sim.envelope().rest, edge_strains(sim.envelope().rest, sim.positions()));
+    ExportOptions eo;
+    eo.format = scene.frame_format;
+    eo.vertex_strain = &strain;
+    eo.normals = true;
+    char comment[128];
+    std::snprintf(comment, sizeof comment, "balloon frame t = %.6f s", sim.time());
+    eo.comment = comment;
+    write_mesh((fs::path(options.out_dir) / frame_file_name(s.frames, scene.frame_format)).string(),
+               sim.positions(), sim.envelope().rest.F(), eo);
+    ++s.frames;
+  };
+
+  Diagnostics d = sim.diagnostics();
+  record(d);
+  csv_row(series, d);
+  if (scene.frame_every > 0) write_frame();
+  const long total_steps = static_cast<long>(std::ceil(scene.duration / scene.solver.dt - 1e-9));
+  s.status = "completed";
+  try {
+    for (long n = 1; n <= total_steps; ++n) {
+      const bool was_popped = sim.popped();
+      sim.step();
+      const bool popped_now = sim.popped() && !was_popped;
+      const bool last = n == total_steps || (popped_now && scene.stop_at_pop);
+      if (n % scene.series_every == 0 || last || popped_now) {
+        d = sim.diagnostics();
+        record(d);
+        csv_row(series, d);
+      }
+      if (scene.frame_every > 0 && (n % scene.frame_every == 0 || last || popped_now)) write_frame();
+      if (options.progress && (n % 20 == 0 || last)) options.progress(static_cast<double>(n) / static_cast<double>(total_steps), sim.diagnostics());
+      if (popped_now && scene.stop_at_pop) break;
+    }
+  } catch (const SolverDiverged& e) {
+    s.status = "diverged";
+    s.message = e.what();
+  }
+  if (sim.popped()) {
+    s.pop = sim.pop_event();
+    if (s.status == "completed") s.status = "popped";
+  }
+  s.steps = sim.steps();
+  s.simulated_time = sim.time();
+  s.final_state = sim.diagnostics();
+  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  write_file_atomically((fs::path(options.out_dir) / "timeseries.csv").string(), series);
+  write_file_atomically((fs::path(options.out_dir) / "summary.json").string(), summary_json(s));
+  return s;
+}
+
+std::string format_report(const RunSummary& s) {
+  std::ostringstream o;
+  char line[512];
+  std::snprintf(line, sizeof line, "scene      %s\nenvelope   %s: %ld vertices, %ld faces\n", s.scene.c_str(), s.mesh.c_str(), s.vertices, s.faces);
+  o << line;
+  std::snprintf(line, sizeof line, "solver     %s, dt %.3g s x %d substeps (explicit stability limit 2/w_max %.3g s), drag area: %s\n",
+                s.integrator.c_str(), s.dt, s.substeps, s.stability_limit, s.drag_area.c_str());
+  o << line;
+  if (s.status == "popped") {
+    std::snprintf(line, sizeof line, "result     POPPED at t = %.4f s: edge %d stretched to %.3f x its rest length (strain %.3f) at (%.3f, %.3f, %.3f) m\n",
+                  s.pop->time, s.pop->edge, s.pop->stretch, s.pop->strain, s.pop->position.x(), s.pop->position.y(), s.pop->position.z());
+  } else if (s.status == "diverged") {
+    std::snprintf(line, sizeof line, "result     DIVERGED after %ld steps (t = %.4f s):\n  ", s.steps, s.simulated_time);
+    o << line << s.message << "\n";
+    line[0] = '\0';
+  } else {
+    std::snprintf(line, sizeof line, "result     completed %.4f s%s\n", s.simulated_time, s.pop ? " (popped on the way)" : "");
+  }
+  o << line;
+  const Diagnostics& d = s.final_state;
+  std::snprintf(line, sizeof line,
+                "peak       volume %.4g m^3, gauge pressure %.4g Pa, strain %.3f\n"
+                "final      volume %.4g m^3, gauge %.4g Pa, altitude %.3f m, speed %.3f m/s\n",
+                s.max_volume, s.peak_gauge, s.max_strain, d.volume, d.gauge, d.centroid.z(), d.velocity.norm());
+  o << line;
+  std::snprintf(line, sizeof line, "cost       %ld steps in %.2f s wall (%.3f ms per step)\noutput     %s/: summary.json, timeseries.csv, %ld frames\n",
+                s.steps, s.wall_time, s.steps ? 1e3 * s.wall_time / static_cast<double>(s.steps) : 0.0, s.out_dir.c_str(), s.frames);
+  o << line;
+  return o.str();
+}
+
+}  // namespace balloon

@@ -1,0 +1,383 @@
+#include "balloon/io/scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+
+namespace balloon {
+namespace {
+
+using nlohmann::json;
+
+/// Reads one JSON object, remembering which keys were used, so unknown keys can be named.
+class Reader {
+ public:
+  Reader(const json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {
+    if (!j_.is_object()) fail("", "must be an object {...}, got " + type_of(j_));
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    throw InvalidInput(file_ + ": '" + where(key) + "' " + why);
+  }
+  std::string where(const std::string& key) const {
+    if (key.empty()) return path_.empty() ? "(top level)" : path_;
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  bool has(const std::string& key) const { return j_.contains(key); }
+
+  double number(const std::string& key, double fallback) {
+    used_.insert(key);
+    if (!has(key)) return fallback;
+    const json& v = j_.at(key);
+    if (!v.is_number()) fail(key, "must be a number, got " + type_of(v));
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(key, "must be finite");
+    return x;
+  }
+  double positive(const std::string& key, double fallback, const char* unit) {
+    const double x = number(key, fallback);
+    if (!(x > 0)) fail(key, std::string("must be > 0 ") + unit + ", got " + std::to_string(x));
+    return x;
+  }
+  double non_negative(const std::string& key, double fallback, const char* unit) {
+    const double x = number(key, fallback);
+    if (x < 0) fail(key, std::string("must be >= 0 ") + unit + ", got " + std::to_string(x));
+    return x;
+  }
+  int integer(const std::string& key, int fallback, int min) {
+    used_.insert(key);
+    if (!has(key)) return fallback;
+    const json& v = j_.at(key);
+    if (!v.is_number_integer()) fail(key, "must be a whole number, got " + type_of(v));
+    const long long x = v.get<long long>();
+    if (x < min || x > 1000000000) fail(key, "must be a whole number >= " + std::to_string(min));
+    return static_cast<int>(x);
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    used_.insert(key);
+    if (!has(key)) return fallback;
+    const json& v = j_.at(key);
+    if (!v.is_boolean()) fail(key, "must be true or false, got " + type_of(v));
+    return v.get<bool>();
+  }
+  std::string string(const std::string& key, const std::string& fallback) {
+    used_.insert(key);
+    if (!has(key)) return fallback;
+    const json& v = j_.at(key);
+    if (!v.is_string()) fail(key, "must be a string, got " + type_of(v));
+    return v.get<std::string>();
+  }
+  std::string choice(const std::string& key, const std::string& fallback, const std::set<std::string>& options) {
+    const std::string s = string(key, fallback);
+    if (!options.count(s)) {
+      std::string list;
+      for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+      fail(key, "must be one of " + list + ", got \"" + s + "\"");
+    }
+    return s;
+  }
+  Eigen::Vector3d vector3(const std::string& key, const Eigen::Vector3d& fallback) {
+    used_.insert(key);
+    if (!has(key)) return fallback;
+    const json& v = j_.at(key);
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+      fail(key, "must be an array of three numbers [x, y, z], got " + v.dump().substr(0, 60));
+    Eigen::Vector3d out(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(out(k))) fail(key, "must be finite");
+    return out;
+  }
+  Reader object(const std::string& key) {
+    used_.insert(key);
+    static const json empty = json::object();
+    return Reader(has(key) ? j_.at(key) : empty, where(key), file_);
+  }
+  /// Call last: rejects keys that no read asked for.
+  void finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      if (!used_.count(it.key())) {
+        std::string known;
+        for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;
+        fail(it.key(), "is not a known key here (known: " + known + ")");
+      }
+    }
+  }
+
+ private:
+  static std::string type_of(const json& v) {
+    if (v.is_string()) return "a string";
+    if (v.is_boolean()) return "true/false";
+    if (v.is_number()) return "a number";
+    if (v.is_array()) return "an array";
+    if (v.is_object()) return "an object";
+    return "null";
+  }
+  const json& j_;
+  std::string path_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+std::string format_name(MeshFormat f) {
+  return f == MeshFormat::Obj ? "obj" : (f == MeshFormat::PlyAscii ? "ply_ascii" : "ply");
+}
+
+}  // namespace
+
+Scene default_scene() {
+  Scene s;
+  s.name = "party balloon (default)";
+  s.mesh = "icosphere:3";
+  s.radius = 0.15;
+  s.envelope_mass = 0.004;
+  s.material.kind = Material::Kind::UniformK;
+  s.material.k = 300.0;
+  s.gas.law = Gas::Law::Isothermal;
+  s.gas.temperature = 293.15;
+  s.gas.molar_mass = 0.0040026;
+  s.fill = Scene::Fill::Overpressure;
+  s.fill_overpressure = 0.0;
+  s.environment.ambient.model = Ambient::Model::Constant;
+  s.environment.drag_coefficient = 0.47;
+  s.solver.integrator = Integrator::ImplicitEuler;
+  s.solver.dt = 2e-3;
+  s.solver.substeps = 1;
+  s.solver.edge_damping = 0.02;
+  s.solver.air_damping = 0.0;
+  s.solver.pop_stretch = 2.0;
+  s.solver.inflow = 1.0;
+  s.duration = 6.0;
+  s.stop_at_pop = true;
+  s.frame_every = 50;
+  s.series_every = 5;
+  return s;
+}
+
+Scene parse_scene(const std::string& text, const std::string& name) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // Line and column of the byte where parsing failed.
+    const size_t at = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    long line = 1, col = 1;
+    for (size_t i = 0; i < at; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string what = e.what();
+    const size_t colon = what.rfind(": ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    throw InvalidInput(name + ", line " + std::to_string(line) + ", column " + std::to_string(col) +
+                       ": the scene is not valid JSON (" + what + ")");
+  }
+  Scene s = default_scene();
+  s.name = name;
+  Reader top(j, "", name);
+  s.name = top.string("name", s.name);
+
+  {
+    Reader e = top.object("envelope");
+    s.mesh = e.string("mesh", s.mesh);
+    s.radius = e.positive("radius", s.radius, "m");
+    s.scale = e.positive("scale", s.scale, "(a factor)");
+    s.envelope_mass = e.positive("mass", s.envelope_mass, "kg");
+    s.position = e.vector3("position", s.position);
+    {
+      Reader im = e.object("import");
+      s.import.weld = im.boolean("weld", s.import.weld);
+      s.import.weld_tolerance = im.non_negative("weld_tolerance", s.import.weld_tolerance, "(relative)");
+      s.import.remove_degenerate = im.boolean("remove_degenerate", s.import.remove_degenerate);
+      s.import.stitch = im.boolean("stitch", s.import.stitch);
+      s.import.keep_largest = im.boolean("keep_largest", s.import.keep_largest);
+      im.finish();
+    }
+    e.finish();
+  }
+  {
+    Reader m = top.object("material");
+    const bool has_k = m.has("k");
+    const bool has_membrane = m.has("young_modulus") || m.has("thickness");
+    if (has_k && has_membrane) m.fail("", "gives both k and young_modulus/thickness: choose one");
+    s.material.k = m.positive("k", s.material.k, "N/m");
+    s.material.young = m.positive("young_modulus", s.material.young, "Pa");
+    s.material.thickness = m.positive("thickness", s.material.thickness, "m");
+    if (has_membrane) s.material.kind = Material::Kind::Membrane;
+    s.solver.edge_damping = m.non_negative("edge_damping", s.solver.edge_damping, "N s/m");
+    s.solver.air_damping = m.non_negative("air_damping", s.solver.air_damping, "1/s");
+    s.solver.pop_stretch = m.number("pop_stretch", s.solver.pop_stretch);
+    if (!(s.solver.pop_stretch > 1.0))
+      m.fail("pop_stretch", "must exceed 1 (the L/L0 at which the rubber tears), got " + std::to_string(s.solver.pop_stretch));
+    m.finish();
+  }
+  {
+    Reader g = top.object("gas");
+    const std::string law = g.choice("law", "isothermal", {"isothermal", "adiabatic"});
+    s.gas.law = law == "adiabatic" ? Gas::Law::Adiabatic : Gas::Law::Isothermal;
+    s.gas.temperature = g.positive("temperature", s.gas.temperature, "K");
+    s.gas.gamma = g.number("gamma", s.gas.gamma);
+    if (!(s.gas.gamma > 1.0)) g.fail("gamma", "must exceed 1");
+    s.gas.molar_mass = g.non_negative("molar_mass", s.gas.molar_mass, "kg/mol");
+    s.solver.inflow = g.non_negative("inflow", s.solver.inflow, "mol/s");
+    {
+      Reader f = g.object("fill");
+      const bool op = f.has("overpressure"), mol = f.has("moles");
+      if (op && mol) f.fail("", "gives both overpressure and moles: choose one");
+      s.fill_overpressure = f.number("overpressure", s.fill_overpressure);
+      s.fill_moles = f.non_negative("moles", s.fill_moles, "mol");
+      if (mol) s.fill = Scene::Fill::Moles;
+      if (s.fill == Scene::Fill::Moles && !(s.fill_moles > 0) && s.solver.inflow == 0)
+        f.fail("moles", "must be > 0 when there is no inflow");
+      f.finish();
+    }
+    if (s.gas.law == Gas::Law::Adiabatic && s.solver.inflow > 0)
+      g.fail("inflow", "needs the isothermal law (the adiabatic law holds for a fixed amount of gas)");
+    g.finish();
+  }
+  {
+    Reader a = top.object("ambient");
+    const std::string model = a.choice("model", "constant", {"constant", "standard_atmosphere"});
+    s.environment.ambient.model = model == "constant" ? Ambient::Model::Constant : Ambient::Model::StandardAtmosphere;
+    AirState& c = s.environment.ambient.constant;
+    c.pressure = a.positive("pressure", c.pressure, "Pa");
+    c.temperature = a.positive("temperature", c.temperature, "K");
+    c.density = a.positive("density", c.density, "kg/m^3");
+    if (model == "standard_atmosphere" && (a.has("pressure") || a.has("density") || a.has("temperature")))
+      a.fail("", "sets pressure/density/temperature, which the standard atmosphere computes from altitude");
+    a.finish();
+  }
+  {
+    Reader w = top.object("world");
+    s.environment.gravity = w.vector3("gravity", s.environment.gravity);
+    s.environment.buoyancy = w.boolean("buoyancy", s.environment.buoyancy);
+    s.environment.wind = w.vector3("wind", s.environment.wind);
+    w.finish();
+  }
+  {
+    Reader d = top.object("drag");
+    s.environment.drag_coefficient = d.non_negative("cd", s.environment.drag_coefficient, "");
+    s.drag_area = d.choice("area", s.drag_area, {"sphere", "projection", "silhouette", "auto"});
+    d.finish();
+  }
+  {
+    Reader so = top.object("solver");
+    s.solver.integrator = parse_integrator(so.choice(
+        "integrator", integrator_name(s.solver.integrator),
+        {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"}));
+    s.solver.dt = so.positive("dt", s.solver.dt, "s");
+    s.solver.substeps = so.integer("substeps", s.solver.substeps, 1);
+    s.duration = so.positive("duration", s.duration, "s");
+    const std::string after = so.choice("after_pop", s.stop_at_pop ? "stop" : "continue", {"stop", "continue"});
+    s.stop_at_pop = after == "stop";
+    so.finish();
+  }
+  {
+    Reader o = top.object("output");
+    s.frame_every = o.integer("frame_every", s.frame_every, 0);
+    const std::string fmt = o.choice("frame_format", format_name(s.frame_format), {"ply", "ply_ascii", "obj"});
+    s.frame_format = fmt == "obj" ? MeshFormat::Obj : (fmt == "ply_ascii" ? MeshFormat::PlyAscii : MeshFormat::PlyBinary);
+    s.series_every = o.integer("series_every", s.series_every, 1);
+    o.finish();
+  }
+  top.finish();
+  if (s.duration / s.solver.dt > 1e9)
+    throw InvalidInput(name + ": 'solver.duration' / 'solver.dt' is more than 1e9 steps; raise dt or shorten the run");
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(path + ": no such scene file; check the path");
+  if (fs::is_directory(path, ec)) throw IoError(path + ": is a directory, not a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot be opened for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  Scene s = parse_scene(buf.str(), path);
+  s.base_dir = fs::path(path).parent_path().string();
+  return s;
+}
+
+std::string scene_to_json(const Scene& s) {
+  json j;
+  j["name"] = s.name;
+  j["envelope"] = {{"mesh", s.mesh},
+                   {"radius", s.radius},
+                   {"scale", s.scale},
+                   {"mass", s.envelope_mass},
+                   {"position", {s.position.x(), s.position.y(), s.position.z()}},
+                   {"import",
+                    {{"weld", s.import.weld},
+                     {"weld_tolerance", s.import.weld_tolerance},
+                     {"remove_degenerate", s.import.remove_degenerate},
+                     {"stitch", s.import.stitch},
+                     {"keep_largest", s.import.keep_largest}}}};
+  json m = {{"edge_damping", s.solver.edge_damping}, {"air_damping", s.solver.air_damping}, {"pop_stretch", s.solver.pop_stretch}};
+  if (s.material.kind == Material::Kind::UniformK) m["k"] = s.material.k;
+  else {
+    m["young_modulus"] = s.material.young;
+    m["thickness"] = s.material.thickness;
+  }
+  j["material"] = m;
+  json fill = s.fill == Scene::Fill::Moles ? json{{"moles", s.fill_moles}} : json{{"overpressure", s.fill_overpressure}};
+  j["gas"] = {{"law", s.gas.law == Gas::Law::Adiabatic ? "adiabatic" : "isothermal"},
+              {"temperature", s.gas.temperature},
+              {"gamma", s.gas.gamma},
+              {"molar_mass", s.gas.molar_mass},
+              {"inflow", s.solver.inflow},
+              {"fill", fill}};
+  if (s.environment.ambient.model == Ambient::Model::Constant)
+    j["ambient"] = {{"model", "constant"},
+                    {"pressure", s.environment.ambient.constant.pressure},
+                    {"temperature", s.environment.ambient.constant.temperature},
+                    {"density", s.environment.ambient.constant.density}};
+  else
+    j["ambient"] = {{"model", "standard_atmosphere"}};
+  const Eigen::Vector3d& g = s.environment.gravity;
+  const Eigen::Vector3d& w = s.environment.wind;
+  j["world"] = {{"gravity", {g.x(), g.y(), g.z()}}, {"buoyancy", s.environment.buoyancy}, {"wind", {w.x(), w.y(), w.z()}}};
+  j["drag"] = {{"cd", s.environment.drag_coefficient}, {"area", s.drag_area}};
+  j["solver"] = {{"integrator", integrator_name(s.solver.integrator)},
+                 {"dt", s.solver.dt},
+                 {"substeps", s.solver.substeps},
+                 {"duration", s.duration},
+                 {"after_pop", s.stop_at_pop ? "stop" : "continue"}};
+  j["output"] = {{"frame_every", s.frame_every}, {"frame_format", format_name(s.frame_format)}, {"series_every", s.series_every}};
+  return j.dump(2);
+}
+
+TriMesh scene_mesh(const Scene& s, ImportReport* report) {
+  const std::string prefix = "icosphere:";
+  if (s.mesh.rfind(prefix, 0) == 0) {
+    const std::string rest = s.mesh.substr(prefix.size());
+    size_t used = 0;
+    int level = -1;
+    try {
+      level = std::stoi(rest, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (rest.empty() || used != rest.size())
+      throw InvalidInput(s.name + ": 'envelope.mesh' \"" + s.mesh + "\" is not icosphere:LEVEL or a file");
+    return icosphere(level, s.radius);
+  }
+  namespace fs = std::filesystem;
+  fs::path p(s.mesh);
+  if (p.is_relative() && !s.base_dir.empty()) p = fs::path(s.base_dir) / p;
+  TriMesh m = load_envelope(p.string(), s.import, report);
+  if (s.scale != 1.0) return TriMesh(s.scale * m.V(), m.F());
+  return m;
+}
+
+}  // namespace balloon

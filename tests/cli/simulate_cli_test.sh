@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# `balloon simulate` as a user runs it: the default scene, scenes from files, bad input, divergence.
+# Usage: simulate_cli_test.sh /path/to/balloon
+set -u
+balloon="$1"
+fail=0
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+check() {  # check NAME CONDITION-COMMAND...
+  local name="$1"; shift
+  if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fail=1; fi
+}
+run() {  # run WANT_STATUS OUTFILE -- command...
+  local want="$1" outfile="$2"; shift 3
+  "$@" >"$outfile" 2>&1
+  local status=$?
+  [ "$status" -eq "$want" ] || { echo "  exit $status, wanted $want:"; sed 's/^/  | /' "$outfile" | head -20; return 1; }
+}
+
+# 1. The default scene: inflates until it pops, rising as it swells.
+check default_runs run 0 "$tmp/default.log" -- "$balloon" simulate --out "$tmp/default"
+check default_report grep -q "POPPED at t =" "$tmp/default.log"
+check default_summary grep -q '"status": "popped"' "$tmp/default/summary.json"
+check default_series test "$(wc -l < "$tmp/default/timeseries.csv")" -gt 100
+check default_frames test -f "$tmp/default/frame_000010.ply"
+check default_no_nan bash -c "! grep -qi 'nan' '$tmp/default/timeseries.csv'"
+check default_rises awk -F, 'NR > 1 { z = $10 } END { exit !(z > 1.0) }' "$tmp/default/timeseries.csv"
+check frame_is_valid_envelope "$balloon" check "$tmp/default/frame_000010.ply" --no-self-intersections
+check quiet_is_silent bash -c "[ -z \"\$('$balloon' simulate --quiet --out '$tmp/quiet' 2>&1)\" ]"
+
+# 2. Printing the scene, and running it back from a file.
+check print_scene run 0 "$tmp/scene.json" -- "$balloon" simulate --print-scene
+check scene_file_runs run 0 "$tmp/again.log" -- "$balloon" simulate "$tmp/scene.json" --quiet --out "$tmp/again"
+check same_result cmp <(grep -v wall_time "$tmp/default/summary.json" | grep -v '"scene"' | grep -v out_dir) \
+                      <(grep -v wall_time "$tmp/again/summary.json" | grep -v '"scene"' | grep -v out_dir)
+
+# 3. Bad input: one clear message, exit 2.
+check missing_scene run 2 "$tmp/m.log" -- "$balloon" simulate "$tmp/nope.json"
+check missing_scene_msg grep -q "no such scene file" "$tmp/m.log"
+printf '{"gas": {"fil": 1}}' > "$tmp/unknown.json"
+check unknown_key run 2 "$tmp/u.log" -- "$balloon" simulate "$tmp/unknown.json" --out "$tmp/u"
+check unknown_key_msg grep -q "'gas.fil' is not a known key" "$tmp/u.log"
+check unknown_key_wrote_nothing test ! -e "$tmp/u/summary.json"
+printf '{"envelope": {"mesh": "missing.obj"}}' > "$tmp/nomesh.json"
+check missing_mesh run 2 "$tmp/nm.log" -- "$balloon" simulate "$tmp/nomesh.json" --out "$tmp/nm"
+check missing_mesh_msg grep -q "missing.obj: no such file" "$tmp/nm.log"
+printf '{"solver": {"dt": -1}}' > "$tmp/neg.json"
+check negative_dt run 2 "$tmp/n.log" -- "$balloon" simulate "$tmp/neg.json"
+check negative_dt_msg grep -q "'solver.dt' must be > 0" "$tmp/n.log"
+check unwritable_out run 2 "$tmp/w.log" -- "$balloon" simulate --out /proc/balloon-out
+
+# 4. Explicit Euler far past its stability limit: the divergence message, and no NaN written.
+cat > "$tmp/explode.json" <<'JSON'
+{"envelope": {"mesh": "icosphere:2"}, "gas": {"inflow": 0, "fill": {"overpressure": 2000}},
+ "solver": {"integrator": "explicit_euler", "dt": 0.002, "duration": 1.0}}
+JSON
+check diverges run 3 "$tmp/x.log" -- "$balloon" simulate "$tmp/explode.json" --out "$tmp/x"
+check diverge_msg grep -q "explicit_euler diverged" "$tmp/x.log"
+check diverge_limit_msg grep -q "stability limit" "$tmp/x.log"
+check diverge_summary grep -q '"status": "diverged"' "$tmp/x/summary.json"
+check diverge_no_nan bash -c "! grep -qi 'nan\|inf' '$tmp/x/timeseries.csv'"
+exit $fail

@@ -1,0 +1,113 @@
+#include "balloon/io/scene.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "balloon/errors.hpp"
+#include "balloon/io/mesh_reader.hpp"
+#include "balloon/io/runner.hpp"
+
+using namespace balloon;
+namespace fs = std::filesystem;
+
+TEST_CASE("An empty scene is the default scene; printing and re-reading changes nothing", "[scene]") {
+  const Scene s = parse_scene("{}", "empty.json");
+  const Scene d = default_scene();
+  CHECK(s.mesh == d.mesh);
+  CHECK(s.material.k == d.material.k);
+  CHECK(s.solver.dt == d.solver.dt);
+  CHECK(s.solver.inflow == d.solver.inflow);
+  const std::string text = scene_to_json(d);
+  const Scene again = parse_scene(text, "printed.json");
+  // The name is the file's unless the scene gives one; everything else round-trips exactly.
+  CHECK(again.name == d.name);
+  CHECK(scene_to_json(again) == text);
+}
+
+TEST_CASE("Scene keys are read with their units and choices", "[scene]") {
+  const Scene s = parse_scene(R"({
+    "envelope": {"mesh": "icosphere:2", "radius": 0.3, "mass": 0.01, "position": [0, 0, 100]},
+    "material": {"young_modulus": 2e6, "thickness": 1e-4, "edge_damping": 0.1, "pop_stretch": 3},
+    "gas": {"law": "isothermal", "temperature": 280, "fill": {"moles": 2.5}},
+    "ambient": {"model": "standard_atmosphere"},
+    "world": {"wind": [3, 0, 0]},
+    "drag": {"cd": 0.5, "area": "projection"},
+    "solver": {"integrator": "velocity_verlet", "dt": 1e-5, "substeps": 4, "duration": 0.5, "after_pop": "continue"},
+    "output": {"frame_every": 10, "frame_format": "obj", "series_every": 2}
+  })", "full.json");
+  CHECK(s.radius == 0.3);
+  CHECK(s.position.z() == 100);
+  CHECK(s.material.kind == Material::Kind::Membrane);
+  CHECK(s.material.young == 2e6);
+  CHECK(s.solver.pop_stretch == 3);
+  CHECK(s.fill == Scene::Fill::Moles);
+  CHECK(s.fill_moles == 2.5);
+  CHECK(s.environment.ambient.model == Ambient::Model::StandardAtmosphere);
+  CHECK(s.environment.wind.x() == 3);
+  CHECK(s.drag_area == "projection");
+  CHECK(s.solver.integrator == Integrator::VelocityVerlet);
+  CHECK(s.solver.substeps == 4);
+  CHECK_FALSE(s.stop_at_pop);
+  CHECK(s.frame_format == MeshFormat::Obj);
+}
+
+TEST_CASE("Bad scenes are rejected with the key's path and the reason", "[scene]") {
+  auto msg = [](const std::string& text) {
+    try {
+      parse_scene(text, "bad.json");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  CHECK_THAT(msg(R"({"gas": {"fil": {}}})"), Catch::Contains("bad.json") && Catch::Contains("'gas.fil' is not a known key"));
+  CHECK_THAT(msg(R"({"solver": {"dt": "fast"}})"), Catch::Contains("'solver.dt' must be a number, got a string"));
+  CHECK_THAT(msg(R"({"solver": {"dt": 0}})"), Catch::Contains("'solver.dt' must be > 0"));
+  CHECK_THAT(msg(R"({"envelope": {"mass": -0.002}})"), Catch::Contains("'envelope.mass' must be > 0"));
+  CHECK_THAT(msg(R"({"material": {"pop_stretch": 0.9}})"), Catch::Contains("'material.pop_stretch' must exceed 1"));
+  CHECK_THAT(msg(R"({"material": {"k": 300, "thickness": 1e-4}})"), Catch::Contains("choose one"));
+  CHECK_THAT(msg(R"({"solver": {"integrator": "rk4"}})"), Catch::Contains("must be one of"));
+  CHECK_THAT(msg(R"({"world": {"wind": [1, 2]}})"), Catch::Contains("'world.wind' must be an array of three numbers"));
+  CHECK_THAT(msg(R"({"gas": {"law": "adiabatic", "inflow": 1}})"), Catch::Contains("'gas.inflow' needs the isothermal law"));
+  CHECK_THAT(msg(R"({"solver": {"substeps": 1.5}})"), Catch::Contains("'solver.substeps' must be a whole number"));
+  CHECK_THAT(msg("[]"), Catch::Contains("must be an object"));
+  // Syntax errors: line and column.
+  CHECK_THAT(msg("{\n  \"solver\": {\n    \"dt\": 1e-3,\n  }\n}"), Catch::Contains("line 4, column 3") && Catch::Contains("not valid JSON"));
+  CHECK_THROWS_AS(load_scene("/nonexistent/scene.json"), IoError);
+}
+
+TEST_CASE("A short run writes a complete summary, series and frames", "[scene][runner]") {
+  Scene s = parse_scene(R"({
+    "envelope": {"mesh": "icosphere:1"},
+    "gas": {"inflow": 0.5},
+    "solver": {"duration": 0.05, "dt": 0.002},
+    "output": {"frame_every": 5, "series_every": 1}
+  })", "short.json");
+  const fs::path out = fs::temp_directory_path() / ("balloon_run_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  RunOptions o;
+  o.out_dir = out.string();
+  const RunSummary r = run_scene(s, o);
+  CHECK(r.status == "completed");
+  CHECK(r.steps == 25);
+  CHECK(r.frames == 6);  // frame 0 and every 5 steps
+  std::ifstream csv(out / "timeseries.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) {
+    ++rows;
+    CHECK(line.find("nan") == std::string::npos);
+  }
+  CHECK(rows == 26);
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  CHECK(summary["status"] == "completed");
+  CHECK(summary["steps"] == 25);
+  CHECK(summary["final"]["moles"].get<double>() > r.final_state.moles - 1e-12);
+  const PolygonSoup frame = read_mesh_file((out / "frame_000005.ply").string());
+  CHECK(frame.V.rows() == 42);
+  fs::remove_all(out);
+}
