@@ -4,4 +4,4 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/tools/install-deps.sh"
 bash "$root/tools/build.sh"
-"${BALLOON_BUILD_DIR:-$root/build}/balloon" check icosphere:5
+"${BALLOON_BUILD_DIR:-$root/build}/balloon" simulate --out "${BALLOON_OUT:-balloon-out}"
