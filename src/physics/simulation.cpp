@@ -305,10 +305,11 @@ void Simulation::step() {
 
 void Simulation::check(double h, const Vertices& before) {
   if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, "a coordinate or velocity became non-finite");
-  // An edge whose length jumps by a tenth of its rest length in one substep is not being
-  // resolved in time: an unstable step looks like this long before it overflows (and must not be
-  // mistaken for a pop).
-  {
+  // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
+  // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must
+  // not be mistaken for a pop. (Fast physical motion, such as the recoil after a pop, is left
+  // alone below the limit and with the unconditionally stable implicit Euler.)
+  if (opt_.integrator != Integrator::ImplicitEuler) {
     const Edges& E = env_.rest.edges();
     double jump = 0;
     int where = -1;
@@ -321,9 +322,10 @@ void Simulation::check(double h, const Vertices& before) {
         where = static_cast<int>(e);
       }
     }
-    if (jump > 0.1)
+    if (jump > 0.1 && h > stability_limit())
       diverge(h, "edge " + std::to_string(where) + " changed length by " + num(jump) +
-                     " of its rest length in one substep (more than 0.1)");
+                     " of its rest length in one substep (more than 0.1), with the step beyond "
+                     "the stability limit");
   }
   const double V = enclosed_volume(X_, env_.rest.F());
   if (!(V > 0)) diverge(h, "the enclosed volume inverted (" + num(V) + " m^3)");

@@ -111,3 +111,24 @@ TEST_CASE("A short run writes a complete summary, series and frames", "[scene][r
   CHECK(frame.V.rows() == 42);
   fs::remove_all(out);
 }
+
+TEST_CASE("after_pop continue: the deflated envelope falls on after the pop", "[scene][runner]") {
+  Scene s = parse_scene(R"({
+    "envelope": {"mesh": "icosphere:1"},
+    "material": {"pop_stretch": 1.3},
+    "gas": {"inflow": 3},
+    "solver": {"duration": 1.5, "dt": 0.002, "after_pop": "continue"},
+    "output": {"frame_every": 0, "series_every": 10}
+  })", "fall.json");
+  const fs::path out = fs::temp_directory_path() / ("balloon_fall_" + std::to_string(::getpid()));
+  RunOptions o;
+  o.out_dir = out.string();
+  const RunSummary r = run_scene(s, o);
+  REQUIRE(r.pop.has_value());
+  CHECK(r.status == "popped");
+  CHECK(r.simulated_time == Approx(1.5));  // ran on to the end
+  CHECK(r.pop->time < 1.5);
+  CHECK(r.final_state.gauge == 0.0);        // no gas forces after the pop
+  CHECK(r.final_state.velocity.z() < 0.0);  // no buoyancy: it falls
+  fs::remove_all(out);
+}

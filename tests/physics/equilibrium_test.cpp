@@ -91,3 +91,22 @@ TEST_CASE("Under a growing fill the gauge pressure peaks near lambda = 2", "[phy
   CHECK(best_lambda < 2.15);
   CHECK(last_lambda > best_lambda);  // past the peak the gauge falls while the balloon grows
 }
+
+TEST_CASE("An adiabatic fill expands less than an isothermal one and keeps p V^gamma", "[physics][equilibrium]") {
+  const EnvelopeModel env = party_balloon(2);
+  const Gas iso = filled(env, 2.0);
+  Gas adi = iso;
+  adi.law = Gas::Law::Adiabatic;
+  adi.gamma = 1.4;
+  adi.anchor_adiabatic(iso.pressure(env.rest_volume), env.rest_volume);
+  const EquilibriumResult a = solve_equilibrium(env, adi, kAmbient);
+  const EquilibriumResult i = solve_equilibrium(env, iso, kAmbient);
+  CHECK(a.converged);
+  CHECK(a.gradient_norm <= 1e-9 * a.force_scale);
+  CHECK(a.stretch > 1.0);
+  CHECK(a.stretch < i.stretch);  // expanding cools the gas: less pressure, less stretch
+  const double p0 = iso.pressure(env.rest_volume);
+  CHECK(a.pressure * std::pow(a.volume, 1.4) == Approx(p0 * std::pow(env.rest_volume, 1.4)).epsilon(1e-12));
+  // And it still balances the springs: the lattice law holds as well as it does isothermally.
+  CHECK(a.gauge / lattice_gauge(a.stretch) == Approx(i.gauge / lattice_gauge(i.stretch)).epsilon(0.01));
+}

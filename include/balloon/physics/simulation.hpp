@@ -87,8 +87,8 @@ class Simulation {
 
   /// Advances one step (dt, in `substeps` substeps). Stops early at a pop. Throws SolverDiverged
   /// (time, integrator, dt, stability limit 2/ω_max, what to change) when the state becomes
-  /// non-finite, the volume inverts, an edge length jumps by more than 0.1 L0 in one substep, or
-  /// the internal kinetic energy explodes; the state is left as it was before the failing
+  /// non-finite, the volume inverts, an explicit step beyond the stability limit moves an edge
+  /// by more than 0.1 L0, or the internal kinetic energy explodes; the state is left as it was before the failing
   /// substep, so it holds no NaN.
   void step();
 
