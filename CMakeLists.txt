@@ -25,6 +25,8 @@ include(CGAL_TBB_support)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
+find_package(embree 3.13 REQUIRED)
+find_package(PNG REQUIRED)
 
 # Warnings are set per target, never globally.
 set(BALLOON_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -46,16 +48,19 @@ add_library(balloon_geometry STATIC
   src/geometry/reference_measures.cpp
   src/geometry/weld.cpp
   src/geometry/repair.cpp
+  src/geometry/embree_scene.cpp
+  src/geometry/silhouette.cpp
 )
 target_include_directories(balloon_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_geometry
   PUBLIC balloon_core Eigen3::Eigen
-  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb)
+  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb embree)
 set_source_files_properties(
   src/geometry/icosphere.cpp src/geometry/validation.cpp src/geometry/reference_measures.cpp
   src/geometry/repair.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_CGAL_WARNINGS}")
 set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp src/geometry/weld.cpp
+  src/geometry/embree_scene.cpp src/geometry/silhouette.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_WARNINGS}")
 
 # --- balloon_io: mesh readers (own + assimp), the import policy, OBJ/PLY export -----------------
@@ -66,9 +71,10 @@ add_library(balloon_io STATIC
   src/io/export.cpp
   src/io/scene.cpp
   src/io/runner.cpp
+  src/io/render.cpp
 )
 target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(balloon_io PUBLIC balloon_physics balloon_geometry PRIVATE assimp::assimp nlohmann_json::nlohmann_json)
+target_link_libraries(balloon_io PUBLIC balloon_physics balloon_geometry PRIVATE assimp::assimp nlohmann_json::nlohmann_json embree PNG::PNG)
 target_compile_options(balloon_io PRIVATE ${BALLOON_WARNINGS})
 
 # --- balloon_physics: envelope model, gas, atmosphere, forces, solvers --------------------------
@@ -92,6 +98,7 @@ add_executable(balloon
   src/cli/main.cpp
   src/cli/check_command.cpp
   src/cli/simulate_command.cpp
+  src/cli/render_command.cpp
 )
 target_include_directories(balloon PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon PRIVATE balloon_io balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)

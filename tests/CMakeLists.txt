@@ -12,8 +12,9 @@ add_executable(geometry_tests
   geometry/icosphere_test.cpp
   geometry/measures_test.cpp
   geometry/validation_test.cpp
+  geometry/silhouette_test.cpp
 )
-target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry)
+target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry balloon_physics)
 target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})
 catch_discover_tests(geometry_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
@@ -25,8 +26,9 @@ add_executable(io_tests
   io/import_test.cpp
   io/real_corpus_test.cpp
   io/scene_test.cpp
+  io/render_test.cpp
 )
-target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json)
+target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
 target_compile_definitions(io_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The corpus tests exit 77 when ../shared/meshes/real is absent: CTest reports them skipped.

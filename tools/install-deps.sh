@@ -7,7 +7,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
   libembree-dev libtbb-dev libassimp-dev
   catch2 libcli11-dev nlohmann-json3-dev
-  gnuplot-nox
+  gnuplot-nox libpng-dev
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

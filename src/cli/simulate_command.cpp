@@ -20,10 +20,12 @@ struct SimulateArgs {
   std::string out = "balloon-out";
   bool quiet = false;
   bool print_scene = false;
+  bool render = false;
 };
 
 int run_simulate(const SimulateArgs& args) {
-  const Scene scene = args.scene.empty() ? default_scene() : load_scene(args.scene);
+  Scene scene = args.scene.empty() ? default_scene() : load_scene(args.scene);
+  if (args.render) scene.render = true;
   if (args.print_scene) {
     std::cout << scene_to_json(scene) << "\n";
     return kOk;
@@ -54,6 +56,7 @@ void add_simulate_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("scene", args->scene, "Scene file (JSON; see docs/scene.md). Omit for the default scene");
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress bar and no report");
+  cmd->add_flag("--render", args->render, "Also draw every frame as a PNG, coloured by strain");
   cmd->add_flag("--print-scene", args->print_scene, "Print the scene with every default filled in, and exit");
   cmd->callback([args, &run] { run = [args] { return run_simulate(*args); }; });
 }

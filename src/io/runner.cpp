@@ -9,7 +9,10 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
+#include "balloon/geometry/silhouette.hpp"
 #include "balloon/io/export.hpp"
+#include "balloon/io/render.hpp"
+#include "balloon/physics/drag.hpp"
 
 namespace balloon {
 namespace {
@@ -39,8 +42,11 @@ std::string summary_json(const RunSummary& s) {
   j["solver"] = {{"integrator", s.integrator},
                  {"dt", s.dt},
                  {"substeps", s.substeps},
-                 {"stability_limit", s.stability_limit},
-                 {"drag_area", s.drag_area}};
+                 {"stability_limit", s.stability_limit}};
+  j["drag_area"] = {{"method", s.drag_area},
+                    {"reason", s.drag_reason},
+                    {"requests", s.drag_requests},
+                    {"evaluations", s.drag_evaluations}};
   j["steps"] = s.steps;
   j["simulated_time"] = s.simulated_time;
   j["wall_time"] = s.wall_time;
@@ -107,11 +113,46 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   TriMesh mesh = scene_mesh(scene);
   EnvelopeModel env = make_envelope(std::move(mesh), scene.envelope_mass, scene.material);
   const Gas gas = scene_gas(scene, env);
+  const Faces F = env.rest.F();
+  const Vertices X0 = env.rest.V();
+  const Eigen::Index nv = env.rest.num_vertices();
   Simulation sim(env, gas, scene.environment, scene.solver, scene.position);
-  if (scene.drag_area == "projection") sim.set_drag_area(make_projection_area());
-  else if (scene.drag_area == "silhouette")
-    throw InvalidInput(scene.name + ": 'drag.area' \"silhouette\" needs the Embree silhouette, which this build does not have yet; use sphere or projection");
-  // "sphere" and "auto" use the equal-volume sphere for now.
+  std::string drag_reason;
+  {
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    const SilhouetteOptions so = SilhouetteCaster::options_for_accuracy(scene.drag_accuracy);
+    auto silhouette = [&] {
+      return make_cached_area(make_silhouette_area(F, nv, so), scene.drag_recompute_angle * kDeg,
+                              scene.drag_recompute_shape);
+    };
+    std::string method = scene.drag_area;
+    if (method == "auto") {
+      // The face projection is exact (and cheap) for convex shapes: use it where it agrees with
+      // the silhouette along the axes and a diagonal; otherwise the silhouette.
+      SilhouetteCaster caster(F, nv);
+      caster.update(X0);
+      double worst = 0;
+      const Eigen::Vector3d dirs[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
+                                      Eigen::Vector3d(1, 1, 1).normalized()};
+      for (const Eigen::Vector3d& d : dirs) {
+        SilhouetteOptions fine = so;
+        fine.grid *= 2;
+        const double s = caster.area(d, fine).area;
+        worst = std::max(worst, std::abs(face_projection_area(X0, F, d) / s - 1.0));
+      }
+      char why[200];
+      if (worst <= 2 * scene.drag_accuracy) {
+        method = "projection";
+        std::snprintf(why, sizeof why, "auto: the face projection agrees with the silhouette to %.1e at rest (convex envelope), and costs less", worst);
+      } else {
+        method = "silhouette";
+        std::snprintf(why, sizeof why, "auto: the face projection overcounts this concave envelope by up to %.1f%% at rest", 100 * worst);
+      }
+      drag_reason = why;
+    }
+    if (method == "projection") sim.set_drag_area(make_projection_area());
+    else if (method == "silhouette") sim.set_drag_area(silhouette());
+  }
 
   RunSummary s;
   s.scene = scene.name;
@@ -123,6 +164,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   s.substeps = scene.solver.substeps;
   s.stability_limit = sim.stability_limit();
   s.drag_area = sim.drag_method();
+  s.drag_reason = drag_reason;
   s.out_dir = options.out_dir;
 
   std::string series = csv_header();
@@ -140,8 +182,14 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     char comment[128];
     std::snprintf(comment, sizeof comment, "balloon frame t = %.6f s", sim.time());
     eo.comment = comment;
-    write_mesh((fs::path(options.out_dir) / frame_file_name(s.frames, scene.frame_format)).string(),
-               sim.positions(), sim.envelope().rest.F(), eo);
+    const fs::path frame = fs::path(options.out_dir) / frame_file_name(s.frames, scene.frame_format);
+    write_mesh(frame.string(), sim.positions(), sim.envelope().rest.F(), eo);
+    if (scene.render) {
+      RenderOptions ro;
+      ro.strain_max = scene.solver.pop_stretch - 1.0;  // one scale for the whole sequence
+      fs::path png = frame;
+      render_png(png.replace_extension(".png").string(), sim.positions(), sim.envelope().rest.F(), &strain, ro);
+    }
     ++s.frames;
   };
 
@@ -177,6 +225,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   s.steps = sim.steps();
   s.simulated_time = sim.time();
   s.final_state = sim.diagnostics();
+  s.drag_requests = sim.drag_requests();
+  s.drag_evaluations = sim.drag_evaluations();
   s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   write_file_atomically((fs::path(options.out_dir) / "timeseries.csv").string(), series);
   write_file_atomically((fs::path(options.out_dir) / "summary.json").string(), summary_json(s));
@@ -188,8 +238,11 @@ std::string format_report(const RunSummary& s) {
   char line[512];
   std::snprintf(line, sizeof line, "scene      %s\nenvelope   %s: %ld vertices, %ld faces\n", s.scene.c_str(), s.mesh.c_str(), s.vertices, s.faces);
   o << line;
-  std::snprintf(line, sizeof line, "solver     %s, dt %.3g s x %d substeps (explicit stability limit 2/w_max %.3g s), drag area: %s\n",
-                s.integrator.c_str(), s.dt, s.substeps, s.stability_limit, s.drag_area.c_str());
+  std::snprintf(line, sizeof line, "solver     %s, dt %.3g s x %d substeps (explicit stability limit 2/w_max %.3g s)\n",
+                s.integrator.c_str(), s.dt, s.substeps, s.stability_limit);
+  o << line;
+  std::snprintf(line, sizeof line, "drag area  %s, computed %ld times for %ld requests%s%s\n", s.drag_area.c_str(),
+                s.drag_evaluations, s.drag_requests, s.drag_reason.empty() ? "" : "; ", s.drag_reason.c_str());
   o << line;
   if (s.status == "popped") {
     std::snprintf(line, sizeof line, "result     POPPED at t = %.4f s: edge %d stretched to %.3f x its rest length (strain %.3f) at (%.3f, %.3f, %.3f) m\n",

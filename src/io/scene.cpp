@@ -267,6 +267,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     Reader d = top.object("drag");
     s.environment.drag_coefficient = d.non_negative("cd", s.environment.drag_coefficient, "");
     s.drag_area = d.choice("area", s.drag_area, {"sphere", "projection", "silhouette", "auto"});
+    s.drag_accuracy = d.positive("accuracy", s.drag_accuracy, "(relative)");
+    s.drag_recompute_angle = d.non_negative("recompute_angle", s.drag_recompute_angle, "degrees");
+    s.drag_recompute_shape = d.non_negative("recompute_shape", s.drag_recompute_shape, "(relative)");
     d.finish();
   }
   {
@@ -287,6 +290,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     const std::string fmt = o.choice("frame_format", format_name(s.frame_format), {"ply", "ply_ascii", "obj"});
     s.frame_format = fmt == "obj" ? MeshFormat::Obj : (fmt == "ply_ascii" ? MeshFormat::PlyAscii : MeshFormat::PlyBinary);
     s.series_every = o.integer("series_every", s.series_every, 1);
+    s.render = o.boolean("render", s.render);
     o.finish();
   }
   top.finish();
@@ -347,13 +351,20 @@ std::string scene_to_json(const Scene& s) {
   const Eigen::Vector3d& g = s.environment.gravity;
   const Eigen::Vector3d& w = s.environment.wind;
   j["world"] = {{"gravity", {g.x(), g.y(), g.z()}}, {"buoyancy", s.environment.buoyancy}, {"wind", {w.x(), w.y(), w.z()}}};
-  j["drag"] = {{"cd", s.environment.drag_coefficient}, {"area", s.drag_area}};
+  j["drag"] = {{"cd", s.environment.drag_coefficient},
+               {"area", s.drag_area},
+               {"accuracy", s.drag_accuracy},
+               {"recompute_angle", s.drag_recompute_angle},
+               {"recompute_shape", s.drag_recompute_shape}};
   j["solver"] = {{"integrator", integrator_name(s.solver.integrator)},
                  {"dt", s.solver.dt},
                  {"substeps", s.solver.substeps},
                  {"duration", s.duration},
                  {"after_pop", s.stop_at_pop ? "stop" : "continue"}};
-  j["output"] = {{"frame_every", s.frame_every}, {"frame_format", format_name(s.frame_format)}, {"series_every", s.series_every}};
+  j["output"] = {{"frame_every", s.frame_every},
+                 {"frame_format", format_name(s.frame_format)},
+                 {"series_every", s.series_every},
+                 {"render", s.render}};
   return j.dump(2);
 }
 

@@ -28,7 +28,10 @@ struct RunSummary {
   double dt = 0;
   int substeps = 1;
   double stability_limit = 0;  ///< 2/ω_max at the start, s
-  std::string drag_area;
+  std::string drag_area;         ///< the method used
+  std::string drag_reason;       ///< why (for auto), or ""
+  long drag_requests = 0;        ///< times the integrator asked for A⊥
+  long drag_evaluations = 0;     ///< times it was really computed
   long steps = 0;
   double simulated_time = 0;   ///< s
   double wall_time = 0;        ///< s

@@ -35,6 +35,9 @@ struct Scene {
   // surroundings
   Environment environment;
   std::string drag_area = "sphere";   ///< sphere | projection | silhouette | auto
+  double drag_accuracy = 1e-3;        ///< relative accuracy asked of the silhouette
+  double drag_recompute_angle = 1.0;  ///< degrees the flow may turn before A⊥ is recomputed
+  double drag_recompute_shape = 0.005;  ///< relative vertex motion before A⊥ is recomputed
 
   // solver
   SimulationOptions solver;
@@ -45,6 +48,7 @@ struct Scene {
   int frame_every = 0;                ///< write a mesh frame every N steps (0: none)
   MeshFormat frame_format = MeshFormat::PlyBinary;
   int series_every = 1;               ///< write a time-series row every N steps
+  bool render = false;                ///< also draw every frame as a PNG (coloured by strain)
 
   /// Folder the scene file was in (mesh paths are relative to it); "" for built-in scenes.
   std::string base_dir;

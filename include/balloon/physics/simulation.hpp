@@ -107,6 +107,8 @@ class Simulation {
   bool popped() const { return pop_.has_value(); }
   const std::optional<PopEvent>& pop_event() const { return pop_; }
   std::string drag_method() const;
+  long drag_requests() const { return drag_ ? drag_->requests() : 0; }
+  long drag_evaluations() const { return drag_ ? drag_->evaluations() : 0; }
   int implicit_newton_iterations() const { return newton_iterations_; }
   int implicit_cg_iterations() const { return cg_iterations_; }
 

@@ -1,0 +1,88 @@
+// `balloon render MESH --out picture.png`: a shaded picture, coloured by strain against a rest mesh.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/io/import.hpp"
+#include "balloon/io/mesh_reader.hpp"
+#include "balloon/io/render.hpp"
+#include "cli/commands.hpp"
+
+namespace balloon::cli {
+namespace {
+
+struct RenderArgs {
+  std::string mesh;
+  std::string rest;
+  double radius = 0.15;
+  std::string out = "balloon.png";
+  int width = 800, height = 600;
+  std::vector<double> view;
+  double strain_max = 0;
+};
+
+/// A mesh as stored (frames keep their vertex order), or an icosphere.
+void load(const std::string& spec, double radius, Vertices& V, Faces& F) {
+  if (spec.rfind("icosphere:", 0) == 0) {
+    const TriMesh m = icosphere(std::stoi(spec.substr(10)), radius);
+    V = m.V();
+    F = m.F();
+    return;
+  }
+  ImportOptions o;
+  o.weld = false;  // keep the file's vertex order so a frame matches its rest mesh
+  o.self_intersections = false;
+  ImportResult r = import_soup(read_mesh_file(spec), spec, o);
+  V = std::move(r.V);
+  F = std::move(r.F);
+}
+
+int run_render(const RenderArgs& a) {
+  Vertices V, F0V;
+  Faces F, F0;
+  load(a.mesh, a.radius, V, F);
+  RenderOptions o;
+  o.width = a.width;
+  o.height = a.height;
+  o.strain_max = a.strain_max;
+  if (!a.view.empty()) {
+    if (a.view.size() != 3) throw InvalidInput("--view takes three numbers: x,y,z");
+    o.view = Eigen::Vector3d(a.view[0], a.view[1], a.view[2]);
+  }
+  Eigen::VectorXd strain;
+  if (!a.rest.empty()) {
+    load(a.rest, a.radius, F0V, F0);
+    if (F0.rows() != F.rows() || F0V.rows() != V.rows() || F0 != F)
+      throw InvalidInput(a.rest + " has other faces than " + a.mesh + ": the rest mesh must be the one the frame was simulated from");
+    const TriMesh rest(F0V, F0);
+    strain = vertex_max_of_edges(rest, edge_strains(rest, V));
+  }
+  render_png(a.out, V, F, a.rest.empty() ? nullptr : &strain, o);
+  std::cout << "wrote " << a.out << " (" << a.width << " x " << a.height << ")";
+  if (!a.rest.empty()) std::cout << ", strain " << strain.minCoeff() << " .. " << strain.maxCoeff();
+  std::cout << "\n";
+  return kOk;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, std::function<int()>& run) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Draw a PNG of an envelope, coloured by strain against its rest mesh");
+  cmd->add_option("mesh", a->mesh, "Mesh file (e.g. a frame_000123.ply) or icosphere:LEVEL")->required();
+  cmd->add_option("--rest", a->rest, "Rest mesh (file or icosphere:LEVEL) to colour by edge strain");
+  cmd->add_option("--radius", a->radius, "Radius of icosphere specs, m")->capture_default_str();
+  cmd->add_option("--out", a->out, "PNG to write")->capture_default_str();
+  cmd->add_option("--width", a->width, "Image width, pixels")->capture_default_str();
+  cmd->add_option("--height", a->height, "Image height, pixels")->capture_default_str();
+  cmd->add_option("--view", a->view, "View direction x,y,z (camera looks along it)")->delimiter(',');
+  cmd->add_option("--strain-max", a->strain_max, "Strain at the top of the colour scale (default: the largest)");
+  cmd->callback([a, &run] { run = [a] { return run_render(*a); }; });
+}
+
+}  // namespace balloon::cli

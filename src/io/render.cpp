@@ -1,0 +1,204 @@
+#include "balloon/io/render.hpp"
+
+#include <png.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "balloon/errors.hpp"
+#include "balloon/io/export.hpp"
+#include "common/fp_guard.hpp"
+#include "geometry/embree_scene.hpp"
+
+namespace balloon {
+namespace {
+
+using Rgb = std::array<unsigned char, 3>;
+
+/// Viridis-like perceptual scale: dark blue (0) → teal → green → yellow (1).
+Rgb colour(double t) {
+  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::clamp(t, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  Rgb c;
+  for (int k = 0; k < 3; ++k) c[static_cast<size_t>(k)] = static_cast<unsigned char>(stops[i][k] + f * (stops[i + 1][k] - stops[i][k]));
+  return c;
+}
+
+/// A 3×5 pixel font for the legend's numbers and its label.
+const char* glyph(char ch) {
+  switch (ch) {
+    case '0': return "111101101101111";
+    case '1': return "010110010010111";
+    case '2': return "111001111100111";
+    case '3': return "111001111001111";
+    case '4': return "101101111001001";
+    case '5': return "111100111001111";
+    case '6': return "111100111101111";
+    case '7': return "111001001001001";
+    case '8': return "111101111101111";
+    case '9': return "111101111001111";
+    case '.': return "000000000000010";
+    case '-': return "000000111000000";
+    case 's': return "000011110001110";
+    case 't': return "010111010010011";
+    case 'r': return "000101110100100";
+    case 'a': return "000011101101011";
+    case 'i': return "010000010010010";
+    case 'n': return "000110101101101";
+    default: return "000000000000000";
+  }
+}
+
+struct Image {
+  int w, h;
+  std::vector<unsigned char> px;
+  Image(int width, int height) : w(width), h(height), px(static_cast<size_t>(width) * height * 3, 255) {}
+  void set(int x, int y, const Rgb& c) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return;
+    const size_t i = (static_cast<size_t>(y) * w + x) * 3;
+    px[i] = c[0];
+    px[i + 1] = c[1];
+    px[i + 2] = c[2];
+  }
+  void text(int x, int y, const std::string& s, int scale, const Rgb& c) {
+    for (char ch : s) {
+      const char* g = glyph(ch);
+      for (int r = 0; r < 5; ++r)
+        for (int q = 0; q < 3; ++q)
+          if (g[r * 3 + q] == '1')
+            for (int a = 0; a < scale; ++a)
+              for (int b = 0; b < scale; ++b) set(x + q * scale + a, y + r * scale + b, c);
+      x += 4 * scale;
+    }
+  }
+};
+
+void write_png(const std::string& path, const Image& img) {
+  std::string bytes;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) throw IoError(path + ": cannot start the PNG encoder");
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw IoError(path + ": PNG encoding failed");
+  }
+  png_set_write_fn(
+      png, &bytes,
+      [](png_structp p, png_bytep data, png_size_t n) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
+      },
+      nullptr);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(img.w), static_cast<png_uint_32>(img.h), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < img.h; ++y)
+    png_write_row(png, const_cast<png_bytep>(img.px.data() + static_cast<size_t>(y) * img.w * 3));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  write_file_atomically(path, bytes);
+}
+
+std::string fixed(double x, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, x);
+  return b;
+}
+
+}  // namespace
+
+void render_png(const std::string& path, const Vertices& X, const Faces& F, const Eigen::VectorXd* strain,
+                const RenderOptions& o) {
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    throw InvalidInput("image size must be 16..8192 pixels a side, got " + std::to_string(o.width) + " x " + std::to_string(o.height));
+  if (strain && strain->size() != X.rows())
+    throw InvalidInput("the strain has " + std::to_string(strain->size()) + " values for " + std::to_string(X.rows()) + " vertices");
+  require_index_valid(X, F);
+  if (!(o.view.norm() > 0)) throw InvalidInput("the view direction must not be zero");
+  const Eigen::Vector3d d = o.view.normalized();
+  Eigen::Vector3d right = d.cross(o.up);
+  if (right.norm() < 1e-9) right = d.cross(Eigen::Vector3d::UnitY());
+  right.normalize();
+  const Eigen::Vector3d up = right.cross(d);
+
+  detail::EmbreeMesh mesh(F, X.rows());
+  mesh.update(X);
+  const Eigen::Vector3d c = mesh.centre();
+  double radius = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) radius = std::max(radius, (X.row(i).transpose() - c).norm());
+  const int font = std::max(1, o.height / 200);
+  const int legend_w = o.legend && strain ? std::max(40 + 30 * font, o.width / 7) : 0;
+  const int view_w = o.width - legend_w;
+  const double scale = 2.1 * radius / std::min(view_w, o.height);  // metres per pixel
+
+  double smax = o.strain_max;
+  if (strain && smax <= 0) smax = std::max(1e-6, strain->maxCoeff());
+
+  Image img(o.width, o.height);
+  const Eigen::Vector3d light = (-d + 0.4 * up - 0.3 * right).normalized();
+  {
+    detail::FpTrapGuard guard;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (int y = 0; y < o.height; ++y)
+      for (int x = 0; x < view_w; ++x) {
+        const Eigen::Vector3d origin = (x + 0.5 - view_w / 2.0) * scale * right - (y + 0.5 - o.height / 2.0) * scale * up - 3.0 * radius * d;
+        RTCRayHit rh;
+        rh.ray.org_x = static_cast<float>(origin.x());
+        rh.ray.org_y = static_cast<float>(origin.y());
+        rh.ray.org_z = static_cast<float>(origin.z());
+        rh.ray.dir_x = static_cast<float>(d.x());
+        rh.ray.dir_y = static_cast<float>(d.y());
+        rh.ray.dir_z = static_cast<float>(d.z());
+        rh.ray.tnear = 0.0f;
+        rh.ray.tfar = std::numeric_limits<float>::infinity();
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.flags = 0;
+        rh.ray.time = 0.0f;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(mesh.scene(), &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+          const unsigned char g = static_cast<unsigned char>(235 + 15.0 * y / o.height);
+          img.set(x, y, {g, g, g});
+          continue;
+        }
+        Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+        n.normalize();
+        const double lambert = std::abs(n.dot(light));
+        Rgb base = {200, 200, 205};
+        if (strain) {
+          const auto f = static_cast<Eigen::Index>(rh.hit.primID);
+          const double u = rh.hit.u, v = rh.hit.v;
+          const double s = (1 - u - v) * (*strain)(F(f, 0)) + u * (*strain)(F(f, 1)) + v * (*strain)(F(f, 2));
+          base = colour(s / smax);
+        }
+        const double shade = 0.3 + 0.7 * lambert;
+        img.set(x, y, {static_cast<unsigned char>(base[0] * shade), static_cast<unsigned char>(base[1] * shade),
+                       static_cast<unsigned char>(base[2] * shade)});
+      }
+  }
+  if (o.legend && strain) {
+    const int bar_w = std::max(8, legend_w / 6), x0 = view_w + 4 * font, top = o.height / 8, bottom = o.height - o.height / 8;
+    for (int y = top; y <= bottom; ++y) {
+      const Rgb col = colour(static_cast<double>(bottom - y) / (bottom - top));
+      for (int x = x0; x < x0 + bar_w; ++x) img.set(x, y, col);
+    }
+    const Rgb ink = {30, 30, 30};
+    for (int k = 0; k <= 4; ++k) {
+      const int y = bottom - k * (bottom - top) / 4;
+      for (int x = x0 + bar_w; x < x0 + bar_w + 4 * font; ++x) img.set(x, y, ink);
+      img.text(x0 + bar_w + 5 * font, y - 2 * font, fixed(smax * k / 4.0, smax < 0.1 ? 3 : 2), font, ink);
+    }
+    img.text(x0 - font, top - 9 * font, "strain", font, ink);
+  }
+  write_png(path, img);
+}
+
+}  // namespace balloon
