@@ -20,6 +20,8 @@ enum Exit : int {
 
 /// Registers `balloon check` on the app; `run` is set to the handler to call after parsing.
 void add_check_command(CLI::App& app, std::function<int()>& run);
+/// Registers `balloon bench`.
+void add_bench_command(CLI::App& app, std::function<int()>& run);
 /// Registers `balloon render`.
 void add_render_command(CLI::App& app, std::function<int()>& run);
 /// Registers `balloon simulate`.

@@ -47,6 +47,16 @@ std::string summary_json(const RunSummary& s) {
                     {"reason", s.drag_reason},
                     {"requests", s.drag_requests},
                     {"evaluations", s.drag_evaluations}};
+  if (s.final_silhouette_area > 0) {
+    const double sil = s.final_silhouette_area;
+    j["drag_area"]["final_comparison"] = {
+        {"flow_direction", vec(s.final_flow)},
+        {"silhouette", sil},
+        {"sphere", s.final_sphere_area},
+        {"projection", s.final_projection_area},
+        {"sphere_error", s.final_sphere_area / sil - 1.0},
+        {"projection_error", s.final_projection_area / sil - 1.0}};
+  }
   j["steps"] = s.steps;
   j["simulated_time"] = s.simulated_time;
   j["wall_time"] = s.wall_time;
@@ -225,6 +235,18 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   s.steps = sim.steps();
   s.simulated_time = sim.time();
   s.final_state = sim.diagnostics();
+  {
+    // Every drag-area method on the final shape, along the final relative flow.
+    const Eigen::Vector3d u = s.final_state.velocity - scene.environment.wind;
+    if (u.norm() > 0) {
+      s.final_flow = u.normalized();
+      s.final_sphere_area = equal_volume_sphere_area(s.final_state.volume);
+      s.final_projection_area = face_projection_area(sim.positions(), F, s.final_flow);
+      SilhouetteCaster caster(F, nv);
+      SilhouetteOptions fine = SilhouetteCaster::options_for_accuracy(1e-4);
+      s.final_silhouette_area = caster.area(sim.positions(), s.final_flow, fine).area;
+    }
+  }
   s.drag_requests = sim.drag_requests();
   s.drag_evaluations = sim.drag_evaluations();
   s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -255,6 +277,14 @@ std::string format_report(const RunSummary& s) {
     std::snprintf(line, sizeof line, "result     completed %.4f s%s\n", s.simulated_time, s.pop ? " (popped on the way)" : "");
   }
   o << line;
+  if (s.final_silhouette_area > 0) {
+    const double sil = s.final_silhouette_area;
+    std::snprintf(line, sizeof line,
+                  "drag now   A_perp along the flow: silhouette %.4g m^2; sphere %.4g (%+.1f%%), projection %.4g (%+.1f%%)\n",
+                  sil, s.final_sphere_area, 100 * (s.final_sphere_area / sil - 1), s.final_projection_area,
+                  100 * (s.final_projection_area / sil - 1));
+    o << line;
+  }
   const Diagnostics& d = s.final_state;
   std::snprintf(line, sizeof line,
                 "peak       volume %.4g m^3, gauge pressure %.4g Pa, strain %.3f\n"

@@ -58,4 +58,13 @@ check diverge_msg grep -q "explicit_euler diverged" "$tmp/x.log"
 check diverge_limit_msg grep -q "stability limit" "$tmp/x.log"
 check diverge_summary grep -q '"status": "diverged"' "$tmp/x/summary.json"
 check diverge_no_nan bash -c "! grep -qi 'nan\|inf' '$tmp/x/timeseries.csv'"
+# 5. Pictures: frames as PNG, and balloon render against a rest mesh.
+printf '{"envelope": {"mesh": "icosphere:2"}, "solver": {"duration": 0.02}, "output": {"frame_every": 5}}' > "$tmp/pic.json"
+check render_frames run 0 "$tmp/p.log" -- "$balloon" simulate "$tmp/pic.json" --render --quiet --out "$tmp/pic"
+check render_png_written bash -c "head -c 8 '$tmp/pic/frame_000001.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check render_cmd run 0 "$tmp/r.log" -- "$balloon" render "$tmp/pic/frame_000002.ply" --rest icosphere:2 --out "$tmp/r.png"
+check render_cmd_png test -s "$tmp/r.png"
+check render_wrong_rest run 2 "$tmp/rw.log" -- "$balloon" render "$tmp/pic/frame_000002.ply" --rest icosphere:3 --out "$tmp/rw.png"
+check render_wrong_rest_msg grep -q "other faces" "$tmp/rw.log"
+check render_wrong_rest_nothing test ! -e "$tmp/rw.png"
 exit $fail

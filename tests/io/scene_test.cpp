@@ -132,3 +132,24 @@ TEST_CASE("after_pop continue: the deflated envelope falls on after the pop", "[
   CHECK(r.final_state.velocity.z() < 0.0);  // no buoyancy: it falls
   fs::remove_all(out);
 }
+
+TEST_CASE("drag.area auto picks the projection for a convex balloon and the silhouette for a concave one", "[scene][runner][silhouette]") {
+  const fs::path out = fs::temp_directory_path() / ("balloon_auto_" + std::to_string(::getpid()));
+  RunOptions o;
+  o.out_dir = out.string();
+  Scene round = parse_scene(R"({"envelope": {"mesh": "icosphere:2"}, "drag": {"area": "auto"},
+                               "solver": {"duration": 0.02}, "output": {"frame_every": 0}})", "round.json");
+  const RunSummary a = run_scene(round, o);
+  CHECK(a.drag_area == "projection");
+  CHECK_THAT(a.drag_reason, Catch::Contains("convex"));
+  Scene bear = parse_scene(R"({"envelope": {"mesh": "../meshes/bear.obj"}, "drag": {"area": "auto"},
+                              "gas": {"inflow": 0, "fill": {"overpressure": 300}},
+                              "solver": {"duration": 0.004}, "output": {"frame_every": 0}})", "bear.json");
+  bear.base_dir = std::string(BALLOON_SOURCE_DIR) + "/scenes";
+  const RunSummary b = run_scene(bear, o);
+  CHECK(b.drag_area == "silhouette");
+  CHECK_THAT(b.drag_reason, Catch::Contains("overcounts"));
+  CHECK(b.drag_evaluations <= b.drag_requests);
+  CHECK(b.final_silhouette_area > 0);
+  fs::remove_all(out);
+}

@@ -32,6 +32,10 @@ struct RunSummary {
   std::string drag_reason;       ///< why (for auto), or ""
   long drag_requests = 0;        ///< times the integrator asked for A⊥
   long drag_evaluations = 0;     ///< times it was really computed
+  /// A⊥ of the final shape along the final flow direction by every method (m²), so the error of
+  /// the cheap ones shows next to the silhouette: sphere, projection, silhouette (0 if no flow).
+  double final_sphere_area = 0, final_projection_area = 0, final_silhouette_area = 0;
+  Eigen::Vector3d final_flow = Eigen::Vector3d::Zero();  ///< unit vector of (velocity − wind)
   long steps = 0;
   double simulated_time = 0;   ///< s
   double wall_time = 0;        ///< s

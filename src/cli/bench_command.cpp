@@ -1,0 +1,106 @@
+// `balloon bench ...`: timing studies. Medians of repeated runs in one process; ratios compare
+// within the same run. Machines are shared and noisy: read the medians, not single runs.
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/silhouette.hpp"
+#include "balloon/physics/drag.hpp"
+#include "cli/commands.hpp"
+
+namespace balloon::cli {
+namespace {
+
+struct BenchArgs {
+  int level = 5;
+  int repeats = 15;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int bench_silhouette(const BenchArgs& a) {
+  const TriMesh m = icosphere(a.level, 0.15);
+  // A deformed balloon (so the refit has work to do): squashed and bulged a little.
+  Vertices X = m.V();
+  for (Eigen::Index i = 0; i < X.rows(); ++i) {
+    X(i, 2) *= 0.9 + 0.05 * std::sin(7 * X(i, 0) / 0.15);
+    X(i, 0) *= 1.1;
+  }
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.3, -0.4, 0.87).normalized();
+  SilhouetteCaster caster(m.F(), m.num_vertices());
+  SilhouetteOptions ref;
+  ref.grid = 1024;
+  ref.refine = 16;
+  const double reference = caster.area(X, dir, ref).area;
+  std::printf("silhouette of an icosphere level %d (%d vertices, %d faces), %d repeats, median times;\n"
+              "each evaluation = upload + BVH refit + cast; reference area %.8g m^2 (grid 1024, refine 16)\n\n",
+              a.level, m.num_vertices(), m.num_faces(), a.repeats, reference);
+  std::printf("%-22s %10s %12s %12s %12s\n", "sampling", "cast", "refit+cast", "area error", "estimate");
+  std::vector<double> refit_only;
+  for (int r = 0; r < a.repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    caster.update(X);
+    refit_only.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  struct Row {
+    int grid, refine;
+  };
+  for (const Row row : {Row{128, 1}, Row{256, 1}, Row{512, 1}, Row{64, 8}, Row{128, 8}}) {
+    SilhouetteOptions o;
+    o.grid = row.grid;
+    o.refine = row.refine;
+    std::vector<double> cast_t, both_t, err;
+    SilhouetteResult res;
+    for (int r = 0; r < a.repeats; ++r) {
+      o.seed = static_cast<unsigned>(r + 1);
+      const auto t0 = std::chrono::steady_clock::now();
+      caster.update(X);
+      const auto t1 = std::chrono::steady_clock::now();
+      res = caster.area(dir, o);
+      const auto t2 = std::chrono::steady_clock::now();
+      cast_t.push_back(std::chrono::duration<double>(t2 - t1).count());
+      both_t.push_back(std::chrono::duration<double>(t2 - t0).count());
+      err.push_back(std::abs(res.area / reference - 1.0));
+    }
+    char label[64];
+    if (row.refine > 1) std::snprintf(label, sizeof label, "grid %d, outline x%d^2", row.grid, row.refine);
+    else std::snprintf(label, sizeof label, "grid %d", row.grid);
+    std::printf("%-22s %8.2f ms %9.2f ms %12.2e %12.2e   (%ld rays)\n", label, 1e3 * median(cast_t), 1e3 * median(both_t),
+                median(err), res.error_estimate / reference, res.rays);
+  }
+  std::printf("\nrefit alone: %.3f ms median; face projection (for comparison): ", 1e3 * median(refit_only));
+  std::vector<double> proj;
+  double p = 0;
+  for (int r = 0; r < a.repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    p = face_projection_area(X, m.F(), dir);
+    proj.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::printf("%.3f ms, error %.2e (convex shape)\n", 1e3 * median(proj), std::abs(p / reference - 1.0));
+  return kOk;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, std::function<int()>& run) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "Timing studies (medians of repeated runs)");
+  cmd->require_subcommand(1);
+  CLI::App* sil = cmd->add_subcommand("silhouette", "Cost and error of one silhouette evaluation against ray count");
+  sil->add_option("--level", a->level, "Icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
+  sil->add_option("--repeats", a->repeats, "Repeats per configuration")->capture_default_str()->check(CLI::Range(1, 1000));
+  sil->callback([a, &run] { run = [a] { return bench_silhouette(*a); }; });
+}
+
+}  // namespace balloon::cli
