@@ -70,6 +70,7 @@ add_library(balloon_io STATIC
   src/io/import.cpp
   src/io/export.cpp
   src/io/scene.cpp
+  src/io/scene_mesh.cpp
   src/io/runner.cpp
   src/io/render.cpp
 )

@@ -33,6 +33,7 @@ struct CheckArgs {
   std::vector<std::string> repairs;
   bool keep_largest = false;
   std::string reader = "auto";
+  long max_faces = 20'000'000;
 };
 
 nlohmann::json counts_json(const ValidationReport& report) {
@@ -95,6 +96,7 @@ int run_check(const CheckArgs& args) {
     opt.weld = !args.no_weld;
     opt.weld_tolerance = args.weld_tolerance;
     opt.keep_largest = args.keep_largest;
+    opt.limits.max_faces = args.max_faces;
     opt.self_intersections = false;  // run below, timed on its own
     for (const std::string& r : args.repairs) {
       if (r == "degenerate") opt.remove_degenerate = true;
@@ -261,6 +263,9 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--repair", args->repairs, "Explicit CGAL repairs: degenerate, stitch, all")
       ->delimiter(',');
+  cmd->add_option("--max-faces", args->max_faces, "Refuse files with more faces than this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--keep-largest", args->keep_largest, "Keep only the largest connected component");
   cmd->add_option("--reader", args->reader, "Mesh reader: auto, native, assimp")
       ->check(CLI::IsMember({"auto", "native", "assimp"}))

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -14,6 +16,13 @@
 
 namespace balloon::cli {
 namespace {
+
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
 
 struct SimulateArgs {
   std::string scene;
@@ -32,6 +41,12 @@ int run_simulate(const SimulateArgs& args) {
   }
   RunOptions ro;
   ro.out_dir = args.out;
+  ro.stop = &g_stop;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   const bool bar = !args.quiet && ::isatty(2);
   if (bar) {
     ro.progress = [](double fraction, const Diagnostics& d) {
@@ -45,6 +60,7 @@ int run_simulate(const SimulateArgs& args) {
   const RunSummary s = run_scene(scene, ro);
   if (bar) std::fprintf(stderr, "\r%*s\r", 110, "");
   if (!args.quiet) std::cout << format_report(s);
+  if (s.status == "interrupted") return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
   return s.status == "diverged" ? kFailure : kOk;
 }
 

@@ -4,6 +4,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cmath>
+
 #include "balloon/errors.hpp"
 
 namespace balloon::detail {
@@ -41,6 +43,11 @@ PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) 
     const aiMesh* mesh = scene->mMeshes[m];
     for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
       const aiVector3D& p = mesh->mVertices[i];
+      for (const double c : {static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)})
+        if (!std::isfinite(c) || std::abs(c) > limits.max_coordinate)
+          throw IoError(path + ": vertex " + std::to_string(base + static_cast<int>(i)) +
+                        " has a coordinate that is not finite or beyond " +
+                        std::to_string(static_cast<long long>(limits.max_coordinate)) + "; fix the file or its units");
       soup.V.row(base + static_cast<int>(i)) << p.x, p.y, p.z;
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {

@@ -105,41 +105,73 @@ std::string ply_bytes(const Vertices& V, const Faces& F, const ExportOptions& o)
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
+AtomicWriter::AtomicWriter(std::string path) : path_(std::move(path)) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
+  const fs::path target(path_);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw IoError(path + ": cannot be written (" + std::strerror(errno) + ")");
-  const std::string tmp = tmpl;
-  auto fail = [&](const char* what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw IoError(path + ": " + what + " (" + std::strerror(err) + "); nothing was written");
-  };
+  fd_ = ::mkstemp(tmpl.data());
+  if (fd_ < 0) throw IoError(path_ + ": cannot be written (" + std::strerror(errno) + ")");
+  tmp_ = tmpl;
+}
+
+AtomicWriter::~AtomicWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicWriter::fail(const char* what, int err) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  throw IoError(path_ + ": " + what + " (" + std::strerror(err) + "); nothing was written");
+}
+
+void AtomicWriter::write(const std::string& bytes) {
+  buffer_ += bytes;
+  if (buffer_.size() >= (1u << 16)) flush();
+}
+
+void AtomicWriter::flush() {
   size_t done = 0;
-  while (done < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      fail("write failed");
+      fail("write failed", errno);
     }
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 && errno != EINVAL) fail("write failed");
-  if (::fchmod(fd, 0644) != 0) fail("cannot set permissions");
+  buffer_.clear();
+}
+
+void AtomicWriter::commit() {
+  if (fd_ < 0) throw IoError(path_ + ": already written");
+  flush();
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail("write failed", errno);
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(fd_, 0666 & ~mask) != 0) fail("cannot set permissions", errno);
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const int err = errno;
-    ::unlink(tmp.c_str());
-    throw IoError(path + ": write failed (" + std::strerror(err) + "); nothing was written");
+    ::unlink(tmp_.c_str());
+    throw IoError(path_ + ": write failed (" + std::strerror(err) + "); nothing was written");
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
-    ::unlink(tmp.c_str());
-    throw IoError(path + ": cannot be put in place (" + std::strerror(err) + "); nothing was written");
+    ::unlink(tmp_.c_str());
+    throw IoError(path_ + ": cannot be put in place (" + std::strerror(err) + "); nothing was written");
   }
+}
+
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  AtomicWriter w(path);
+  w.write(contents);
+  w.commit();
 }
 
 void write_mesh(const std::string& path, const Vertices& V, const Faces& F, const ExportOptions& o) {

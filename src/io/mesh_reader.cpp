@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -96,10 +97,18 @@ void check_indices(const std::string& name, const PolygonSoup& soup) {
                                                      std::to_string(nv) + " vertices");
 }
 
-void check_finite(const std::string& name, const std::string& where, const double* x) {
-  for (int k = 0; k < 3; ++k)
+void check_finite(const std::string& name, const std::string& where, const double* x, const ReadLimits& limits) {
+  for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(x[k]))
       fail(name, where, "a vertex coordinate is not finite (NaN or infinity); fix the file");
+    if (std::abs(x[k]) > limits.max_coordinate) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.3g", x[k]);
+      fail(name, where, std::string("a vertex coordinate is ") + b + ", beyond the limit of " +
+                            std::to_string(static_cast<long long>(limits.max_coordinate)) +
+                            ": check the file's units or scale the mesh");
+    }
+  }
 }
 
 // ------------------------------------------------------------------------------------- OBJ
@@ -138,7 +147,7 @@ PolygonSoup parse_obj(std::string_view text, const std::string& name, const Read
       if (tok.size() < 4 || !parse_double(tok[1], p[0]) || !parse_double(tok[2], p[1]) ||
           !parse_double(tok[3], p[2]))
         fail(name, at_line(lines.number()), "a vertex needs three numbers ('v x y z')");
-      check_finite(name, at_line(lines.number()), p);
+      check_finite(name, at_line(lines.number()), p, limits);
       xyz.insert(xyz.end(), p, p + 3);
       if (static_cast<long>(xyz.size() / 3) > limits.max_vertices)
         check_limits(name, static_cast<long>(xyz.size() / 3), 0, limits);
@@ -220,7 +229,7 @@ PolygonSoup parse_off(std::string_view text, const std::string& name, const Read
     if (tok.size() < 3 || !parse_double(tok[0], p[0]) || !parse_double(tok[1], p[1]) ||
         !parse_double(tok[2], p[2]))
       fail(name, at_line(lines.number()), "a vertex needs three numbers");
-    check_finite(name, at_line(lines.number()), p);
+    check_finite(name, at_line(lines.number()), p, limits);
     xyz.insert(xyz.end(), p, p + 3);
   }
   soup.polygons.reserve(static_cast<size_t>(nf));
@@ -452,7 +461,7 @@ PolygonSoup parse_ply(std::string_view text, const std::string& name, const Read
         }
       }
       if (is_vertex) {
-        check_finite(name, "vertex " + std::to_string(item), p);
+        check_finite(name, "vertex " + std::to_string(item), p, limits);
         xyz.insert(xyz.end(), p, p + 3);
       }
       if (is_face) {
@@ -485,7 +494,7 @@ PolygonSoup parse_stl(std::string_view text, const std::string& name, const Read
           float c[3];
           std::memcpy(c, rec + 12 * k, 12);
           const double p[3] = {c[0], c[1], c[2]};
-          check_finite(name, "triangle " + std::to_string(f), p);
+          check_finite(name, "triangle " + std::to_string(f), p, limits);
           tri[static_cast<size_t>(k)] = static_cast<int>(xyz.size() / 3);
           xyz.insert(xyz.end(), p, p + 3);
         }
@@ -530,7 +539,7 @@ PolygonSoup parse_stl(std::string_view text, const std::string& name, const Read
       if (!in_facet || tok.size() < 4 || !parse_double(tok[1], p[0]) || !parse_double(tok[2], p[1]) ||
           !parse_double(tok[3], p[2]))
         fail(name, at_line(lines.number()), "'vertex x y z' inside a facet expected");
-      check_finite(name, at_line(lines.number()), p);
+      check_finite(name, at_line(lines.number()), p, limits);
       facet.push_back(static_cast<int>(xyz.size() / 3));
       xyz.insert(xyz.end(), p, p + 3);
       check_limits(name, static_cast<long>(xyz.size() / 3), 0, limits);

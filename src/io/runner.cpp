@@ -177,7 +177,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   s.drag_reason = drag_reason;
   s.out_dir = options.out_dir;
 
-  std::string series = csv_header();
+  AtomicWriter series_file((fs::path(options.out_dir) / "timeseries.csv").string());
+  series_file.write(csv_header());
+  std::string series;  // rows since the last hand-over to series_file
   auto record = [&](const Diagnostics& d) {
     s.max_volume = std::max(s.max_volume, d.volume);
     s.peak_gauge = std::max(s.peak_gauge, d.gauge);
@@ -206,6 +208,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   Diagnostics d = sim.diagnostics();
   record(d);
   csv_row(series, d);
+  series_file.write(series);
+  series.clear();
   if (scene.frame_every > 0) write_frame();
   const long total_steps = static_cast<long>(std::ceil(scene.duration / scene.solver.dt - 1e-9));
   s.status = "completed";
@@ -215,10 +219,18 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       sim.step();
       const bool popped_now = sim.popped() && !was_popped;
       const bool last = n == total_steps || (popped_now && scene.stop_at_pop);
-      if (n % scene.series_every == 0 || last || popped_now) {
+      const bool stopping = options.stop && options.stop->load();
+      if (n % scene.series_every == 0 || last || popped_now || stopping) {
         d = sim.diagnostics();
         record(d);
         csv_row(series, d);
+        series_file.write(series);
+        series.clear();
+      }
+      if (stopping) {
+        if (scene.frame_every > 0) write_frame();
+        s.status = "interrupted";
+        break;
       }
       if (scene.frame_every > 0 && (n % scene.frame_every == 0 || last || popped_now)) write_frame();
       if (options.progress && (n % 20 == 0 || last)) options.progress(static_cast<double>(n) / static_cast<double>(total_steps), sim.diagnostics());
@@ -232,6 +244,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     s.pop = sim.pop_event();
     if (s.status == "completed") s.status = "popped";
   }
+  if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(sim.steps()) + " steps";
   s.steps = sim.steps();
   s.simulated_time = sim.time();
   s.final_state = sim.diagnostics();
@@ -250,7 +263,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   s.drag_requests = sim.drag_requests();
   s.drag_evaluations = sim.drag_evaluations();
   s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  write_file_atomically((fs::path(options.out_dir) / "timeseries.csv").string(), series);
+  series_file.write(series);
+  series_file.commit();
   write_file_atomically((fs::path(options.out_dir) / "summary.json").string(), summary_json(s));
   return s;
 }
@@ -269,6 +283,8 @@ std::string format_report(const RunSummary& s) {
   if (s.status == "popped") {
     std::snprintf(line, sizeof line, "result     POPPED at t = %.4f s: edge %d stretched to %.3f x its rest length (strain %.3f) at (%.3f, %.3f, %.3f) m\n",
                   s.pop->time, s.pop->edge, s.pop->stretch, s.pop->strain, s.pop->position.x(), s.pop->position.y(), s.pop->position.z());
+  } else if (s.status == "interrupted") {
+    std::snprintf(line, sizeof line, "result     INTERRUPTED after %ld steps (t = %.4f s); the outputs hold everything up to there\n", s.steps, s.simulated_time);
   } else if (s.status == "diverged") {
     std::snprintf(line, sizeof line, "result     DIVERGED after %ld steps (t = %.4f s):\n  ", s.steps, s.simulated_time);
     o << line << s.message << "\n";

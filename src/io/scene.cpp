@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "balloon/errors.hpp"
-#include "balloon/geometry/icosphere.hpp"
 
 namespace balloon {
 namespace {
@@ -200,6 +199,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       s.import.remove_degenerate = im.boolean("remove_degenerate", s.import.remove_degenerate);
       s.import.stitch = im.boolean("stitch", s.import.stitch);
       s.import.keep_largest = im.boolean("keep_largest", s.import.keep_largest);
+      s.import.limits.max_faces = im.integer("max_faces", static_cast<int>(std::min<long>(s.import.limits.max_faces, 1000000000)), 1);
       im.finish();
     }
     e.finish();
@@ -326,7 +326,8 @@ std::string scene_to_json(const Scene& s) {
                      {"weld_tolerance", s.import.weld_tolerance},
                      {"remove_degenerate", s.import.remove_degenerate},
                      {"stitch", s.import.stitch},
-                     {"keep_largest", s.import.keep_largest}}}};
+                     {"keep_largest", s.import.keep_largest},
+                     {"max_faces", s.import.limits.max_faces}}}};
   json m = {{"edge_damping", s.solver.edge_damping}, {"air_damping", s.solver.air_damping}, {"pop_stretch", s.solver.pop_stretch}};
   if (s.material.kind == Material::Kind::UniformK) m["k"] = s.material.k;
   else {
@@ -366,29 +367,6 @@ std::string scene_to_json(const Scene& s) {
                  {"series_every", s.series_every},
                  {"render", s.render}};
   return j.dump(2);
-}
-
-TriMesh scene_mesh(const Scene& s, ImportReport* report) {
-  const std::string prefix = "icosphere:";
-  if (s.mesh.rfind(prefix, 0) == 0) {
-    const std::string rest = s.mesh.substr(prefix.size());
-    size_t used = 0;
-    int level = -1;
-    try {
-      level = std::stoi(rest, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (rest.empty() || used != rest.size())
-      throw InvalidInput(s.name + ": 'envelope.mesh' \"" + s.mesh + "\" is not icosphere:LEVEL or a file");
-    return icosphere(level, s.radius);
-  }
-  namespace fs = std::filesystem;
-  fs::path p(s.mesh);
-  if (p.is_relative() && !s.base_dir.empty()) p = fs::path(s.base_dir) / p;
-  TriMesh m = load_envelope(p.string(), s.import, report);
-  if (s.scale != 1.0) return TriMesh(s.scale * m.V(), m.F());
-  return m;
 }
 
 }  // namespace balloon

@@ -90,24 +90,6 @@ struct ImplicitObjective : Objective {
 
 }  // namespace
 
-std::string integrator_name(Integrator integrator) {
-  switch (integrator) {
-    case Integrator::ExplicitEuler: return "explicit_euler";
-    case Integrator::SymplecticEuler: return "symplectic_euler";
-    case Integrator::VelocityVerlet: return "velocity_verlet";
-    case Integrator::ImplicitEuler: return "implicit_euler";
-  }
-  return "unknown";
-}
-
-Integrator parse_integrator(const std::string& name) {
-  for (Integrator i : {Integrator::ExplicitEuler, Integrator::SymplecticEuler,
-                       Integrator::VelocityVerlet, Integrator::ImplicitEuler})
-    if (integrator_name(i) == name) return i;
-  throw InvalidInput("unknown integrator '" + name +
-                     "': use explicit_euler, symplectic_euler, velocity_verlet or implicit_euler");
-}
-
 Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
                        SimulationOptions options, const Eigen::Vector3d& position)
     : env_(std::move(envelope)), gas_(gas), envr_(std::move(environment)), opt_(options) {

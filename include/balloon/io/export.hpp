@@ -41,4 +41,26 @@ std::string frame_file_name(long index, MeshFormat format);
 /// Writes `contents` to `path` through a temporary file and a rename. Throws IoError.
 void write_file_atomically(const std::string& path, const std::string& contents);
 
+/// A file written piece by piece that appears under its name only when complete: it lives under
+/// a hidden temporary name beside the target until commit() renames it; destroyed without
+/// commit(), it is removed. Memory stays bounded however much is written.
+class AtomicWriter {
+ public:
+  /// Creates the temporary file. Throws IoError (naming `path` and the system's reason).
+  explicit AtomicWriter(std::string path);
+  ~AtomicWriter();
+  AtomicWriter(const AtomicWriter&) = delete;
+  AtomicWriter& operator=(const AtomicWriter&) = delete;
+  /// Appends bytes (buffered). Throws IoError on a failed write (disk full), removing the file.
+  void write(const std::string& bytes);
+  /// Flushes, syncs and renames into place. Throws IoError, leaving nothing behind.
+  void commit();
+
+ private:
+  void flush();
+  [[noreturn]] void fail(const char* what, int err);
+  std::string path_, tmp_, buffer_;
+  int fd_ = -1;
+};
+
 }  // namespace balloon

@@ -36,6 +36,9 @@ enum class MeshReader {
 struct ReadLimits {
   long max_vertices = 20'000'000;
   long max_faces = 20'000'000;
+  /// Largest |coordinate| accepted, in file units: beyond it the file is in the wrong units or
+  /// broken (and squares of its coordinates would overflow).
+  double max_coordinate = 1e9;
 };
 
 /// Reads the mesh file at `path`; the format comes from the extension, checked against the content.

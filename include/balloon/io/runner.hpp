@@ -2,6 +2,7 @@
 /// \file runner.hpp
 /// Running a scene: the simulation loop with its outputs (summary.json, timeseries.csv, frames).
 
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -15,11 +16,14 @@ struct RunOptions {
   std::string out_dir = "balloon-out";  ///< created if missing
   /// Called every few steps with the fraction done (0..1) and the latest diagnostics.
   std::function<void(double, const Diagnostics&)> progress;
+  /// When set (e.g. by a signal handler), the run finishes the current step and frame, writes
+  /// its outputs with status "interrupted", and returns.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// What happened, as written to summary.json.
 struct RunSummary {
-  std::string status;        ///< "completed", "popped" or "diverged"
+  std::string status;        ///< "completed", "popped", "diverged" or "interrupted"
   std::string message;       ///< divergence message, or ""
   std::string scene;
   std::string mesh;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "balloon/errors.hpp"
 #include "balloon/physics/atmosphere.hpp"
 #include "balloon/physics/drag.hpp"
 #include "balloon/physics/envelope.hpp"
@@ -22,9 +23,24 @@ enum class Integrator {
 };
 
 /// "explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler".
-std::string integrator_name(Integrator integrator);
+inline std::string integrator_name(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::ExplicitEuler: return "explicit_euler";
+    case Integrator::SymplecticEuler: return "symplectic_euler";
+    case Integrator::VelocityVerlet: return "velocity_verlet";
+    case Integrator::ImplicitEuler: return "implicit_euler";
+  }
+  return "unknown";
+}
+
 /// Parses those names; throws InvalidInput naming the choices otherwise.
-Integrator parse_integrator(const std::string& name);
+inline Integrator parse_integrator(const std::string& name) {
+  for (Integrator i : {Integrator::ExplicitEuler, Integrator::SymplecticEuler,
+                       Integrator::VelocityVerlet, Integrator::ImplicitEuler})
+    if (integrator_name(i) == name) return i;
+  throw InvalidInput("unknown integrator '" + name +
+                     "': use explicit_euler, symplectic_euler, velocity_verlet or implicit_euler");
+}
 
 /// Everything that acts on the envelope besides its own springs and gas.
 struct Environment {
