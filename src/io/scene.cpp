@@ -1,6 +1,7 @@
 #include "balloon/io/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,12 @@ namespace balloon {
 namespace {
 
 using nlohmann::json;
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
 
 /// Reads one JSON object, remembering which keys were used, so unknown keys can be named.
 class Reader {
@@ -41,12 +48,12 @@ class Reader {
   }
   double positive(const std::string& key, double fallback, const char* unit) {
     const double x = number(key, fallback);
-    if (!(x > 0)) fail(key, std::string("must be > 0 ") + unit + ", got " + std::to_string(x));
+    if (!(x > 0)) fail(key, std::string("must be > 0 ") + unit + ", got " + num(x));
     return x;
   }
   double non_negative(const std::string& key, double fallback, const char* unit) {
     const double x = number(key, fallback);
-    if (x < 0) fail(key, std::string("must be >= 0 ") + unit + ", got " + std::to_string(x));
+    if (x < 0) fail(key, std::string("must be >= 0 ") + unit + ", got " + num(x));
     return x;
   }
   int integer(const std::string& key, int fallback, int min) {
@@ -217,7 +224,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.solver.air_damping = m.non_negative("air_damping", s.solver.air_damping, "1/s");
     s.solver.pop_stretch = m.number("pop_stretch", s.solver.pop_stretch);
     if (!(s.solver.pop_stretch > 1.0))
-      m.fail("pop_stretch", "must exceed 1 (the L/L0 at which the rubber tears), got " + std::to_string(s.solver.pop_stretch));
+      m.fail("pop_stretch", "must exceed 1 (the L/L0 at which the rubber tears), got " + num(s.solver.pop_stretch));
     m.finish();
   }
   {
