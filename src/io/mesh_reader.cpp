@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "balloon/errors.hpp"
+#include "common/fp_guard.hpp"
 #include "io/assimp_reader.hpp"
 
 namespace balloon {
@@ -575,6 +576,9 @@ std::string file_extension(const std::string& path) {
 PolygonSoup parse_mesh(std::string_view bytes, const std::string& format, const std::string& name,
                        const ReadLimits& limits) {
   if (bytes.empty()) fail(name, "", "the file is empty");
+  // Number parsing may overflow on purpose (1e999 is then refused): IEEE semantics, so the traps
+  // of the test build are masked while parsing.
+  detail::FpTrapGuard guard;
   PolygonSoup soup;
   if (format == "obj") soup = parse_obj(bytes, name, limits);
   else if (format == "off") soup = parse_off(bytes, name, limits);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "balloon/errors.hpp"
+#include "common/fp_guard.hpp"
 
 namespace balloon {
 namespace {
@@ -168,6 +169,9 @@ Scene default_scene() {
 Scene parse_scene(const std::string& text, const std::string& name) {
   json j;
   try {
+    // strtod inside the parser overflows on purpose for numbers like 1e999 (and then reports
+    // them): IEEE semantics, so the traps of the test build are masked here.
+    detail::FpTrapGuard guard;
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     // Line and column of the byte where parsing failed.
@@ -186,6 +190,12 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     if (colon != std::string::npos) what = what.substr(colon + 2);
     throw InvalidInput(name + ", line " + std::to_string(line) + ", column " + std::to_string(col) +
                        ": the scene is not valid JSON (" + what + ")");
+  } catch (const json::exception& e) {
+    // e.g. a number too large for a double (out_of_range 406)
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw InvalidInput(name + ": the scene is not valid JSON (" + what + ")");
   }
   Scene s = default_scene();
   s.name = name;

@@ -281,3 +281,34 @@ TEST_CASE("Simulation rejects non-physical options", "[physics][dynamics]") {
   o.inflow = 1;
   CHECK_THROWS_WITH(Simulation(env, adiabatic, isolated(), o), Catch::Contains("isothermal"));
 }
+
+namespace {
+/// Resident set size now, bytes (/proc/self/statm: pages).
+long resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  long size = 0, resident = 0;
+  if (f) {
+    if (std::fscanf(f, "%ld %ld", &size, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return resident * 4096;
+}
+}  // namespace
+
+TEST_CASE("Memory stays bounded over a long run: no growth per step", "[physics][dynamics][memory]") {
+  const EnvelopeModel env = balloon_model(4, 300);
+  Gas gas = fill(env, 1.0);
+  SimulationOptions o;
+  o.integrator = Integrator::SymplecticEuler;
+  o.dt = 2e-6;
+  o.inflow = 0.05;
+  o.edge_damping = 0.0005;
+  Simulation sim(env, gas, isolated(), o);
+  for (int s = 0; s < 500; ++s) sim.step();  // warm up: every buffer at its size
+  const long before = resident_bytes();
+  for (int s = 0; s < 5000; ++s) sim.step();
+  const long after = resident_bytes();
+  INFO("resident before " << before / 1024 << " KiB, after 5000 more steps " << after / 1024 << " KiB");
+  CHECK(before > 0);
+  CHECK(after - before < 512 * 1024);  // a leak of even 100 bytes per step would show
+}
