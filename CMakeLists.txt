@@ -10,6 +10,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(BALLOON_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(BALLOON_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(BALLOON_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ccache, when present, keeps rebuilds cheap (its cache lives outside the checkout).
 find_program(CCACHE_PROGRAM ccache)

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (gcc), in
+# ./build-asan. Any report fails the run (halt_on_error, no recovery for UB).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${BALLOON_ASAN_DIR:-$root/build-asan}"
+export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DBALLOON_SANITIZE=ON >/dev/null
+cmake --build "$build" --parallel "$(nproc)"
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:suppressions=$root/tools/asan.supp"
+export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$root/tools/ubsan.supp"
+cd "$build"
+# ASan keeps freed memory in quarantine (256 MB), so resident memory grows by design here: the
+# "memory stays bounded" test is meaningful only in the normal build, where it runs.
+echo "test-sanitizers: excluding 'Memory stays bounded' (ASan's quarantine grows the resident set by design)"
+ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "Memory stays bounded"
