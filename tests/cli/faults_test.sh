@@ -13,7 +13,9 @@ for sig in INT TERM; do
   out="$tmp/$sig"
   "$balloon" simulate "$tmp/long.json" --quiet --out "$out" &
   pid=$!
-  sleep 1.5
+  # Signal only once the run loop is going (its first frame is on disk), then a little later.
+  for _ in $(seq 1 300); do [ -e "$out/frame_000002.ply" ] && break; sleep 0.1; done
+  sleep 0.5
   kill -s "$sig" "$pid"
   wait "$pid"; status=$?
   want=$([ "$sig" = INT ] && echo 130 || echo 143)
