@@ -14,6 +14,8 @@
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/silhouette.hpp"
 #include "balloon/physics/drag.hpp"
+#include "balloon/physics/equilibrium.hpp"
+#include "balloon/physics/simulation.hpp"
 #include "cli/commands.hpp"
 
 namespace balloon::cli {
@@ -91,6 +93,53 @@ int bench_silhouette(const BenchArgs& a) {
   return kOk;
 }
 
+/// A party balloon at level L, inflated to its static equilibrium and breathing slightly.
+Simulation bench_balloon(int level, Integrator integrator, double dt) {
+  Material mat;
+  mat.k = 300;
+  EnvelopeModel env = make_envelope(icosphere(level, 0.15), 0.004, mat);
+  Gas gas;
+  gas.moles = 2.0 * 101325.0 * env.rest_volume / (kGasConstant * gas.temperature);
+  Environment e;
+  SimulationOptions o;
+  o.integrator = integrator;
+  o.dt = dt;
+  o.edge_damping = 0.0005;
+  const EquilibriumResult eq = solve_equilibrium(env, gas, 101325.0);
+  Simulation sim(env, gas, e, o);
+  sim.set_state(1.01 * eq.X, Vertices::Zero(eq.X.rows(), 3));
+  return sim;
+}
+
+int bench_step(const BenchArgs& a) {
+  std::printf("one step of a level-%d party balloon (inflated, breathing), median of %d batches\n\n", a.level, a.repeats);
+  double limit = 0;
+  {
+    Simulation probe = bench_balloon(a.level, Integrator::SymplecticEuler, 1e-6);
+    limit = probe.stability_limit();
+  }
+  std::printf("explicit stability limit 2/w_max = %.3g s\n", limit);
+  std::printf("%-18s %12s %14s %16s\n", "integrator", "dt (s)", "ms per step", "ms per sim. s");
+  struct Row {
+    Integrator integrator;
+    double dt;
+    int batch;
+  };
+  for (const Row row : {Row{Integrator::ExplicitEuler, 0.05 * limit, 50}, Row{Integrator::SymplecticEuler, 0.5 * limit, 50},
+                        Row{Integrator::VelocityVerlet, 0.5 * limit, 50}, Row{Integrator::ImplicitEuler, 1.0 / 240, 3}}) {
+    Simulation sim = bench_balloon(a.level, row.integrator, row.dt);
+    std::vector<double> per_step;
+    for (int r = 0; r < a.repeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < row.batch; ++k) sim.step();
+      per_step.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / row.batch);
+    }
+    const double ms = 1e3 * median(per_step);
+    std::printf("%-18s %12.3g %14.4f %16.1f\n", integrator_name(row.integrator).c_str(), row.dt, ms, ms / row.dt);
+  }
+  return kOk;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, std::function<int()>& run) {
@@ -101,6 +150,10 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   sil->add_option("--level", a->level, "Icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
   sil->add_option("--repeats", a->repeats, "Repeats per configuration")->capture_default_str()->check(CLI::Range(1, 1000));
   sil->callback([a, &run] { run = [a] { return bench_silhouette(*a); }; });
+  CLI::App* step = cmd->add_subcommand("step", "Cost of one step per integrator");
+  step->add_option("--level", a->level, "Icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
+  step->add_option("--repeats", a->repeats, "Batches per integrator")->capture_default_str()->check(CLI::Range(1, 1000));
+  step->callback([a, &run] { run = [a] { return bench_step(*a); }; });
 }
 
 }  // namespace balloon::cli

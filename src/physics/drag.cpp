@@ -12,16 +12,16 @@ constexpr double kPi = 3.14159265358979323846;
 class SphereArea : public DragAreaMethod {
  public:
   std::string name() const override { return "sphere"; }
-  double area(const Vertices& X, const Faces& F, const Eigen::Vector3d&) override {
+  double area(const Vertices&, const Faces&, const Eigen::Vector3d&, double volume) override {
     ++requests_;
-    return equal_volume_sphere_area(enclosed_volume(X, F));
+    return equal_volume_sphere_area(volume);
   }
 };
 
 class ProjectionArea : public DragAreaMethod {
  public:
   std::string name() const override { return "projection"; }
-  double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir) override {
+  double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir, double) override {
     ++requests_;
     return face_projection_area(X, F, dir);
   }
@@ -31,7 +31,7 @@ class SilhouetteArea : public DragAreaMethod {
  public:
   SilhouetteArea(const Faces& F, Eigen::Index nv, const SilhouetteOptions& o) : caster_(F, nv), options_(o) {}
   std::string name() const override { return "silhouette"; }
-  double area(const Vertices& X, const Faces&, const Eigen::Vector3d& dir) override {
+  double area(const Vertices& X, const Faces&, const Eigen::Vector3d& dir, double) override {
     ++requests_;
     return caster_.area(X, dir, options_).area;
   }
@@ -47,7 +47,7 @@ class CachedArea : public DragAreaMethod {
       : inner_(std::move(inner)), cos_angle_(std::cos(angle)), shape_(shape) {}
   std::string name() const override { return inner_->name(); }
   long evaluations() const override { return inner_->evaluations(); }
-  double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir) override {
+  double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir, double volume) override {
     ++requests_;
     const Eigen::RowVector3d c = X.colwise().mean();
     bool fresh = last_X_.rows() != X.rows() || dir.dot(last_dir_) < cos_angle_;
@@ -58,7 +58,7 @@ class CachedArea : public DragAreaMethod {
         fresh = ((X.row(i) - c) - (last_X_.row(i) - last_c_)).squaredNorm() > limit2;
     }
     if (fresh) {
-      last_area_ = inner_->area(X, F, dir);
+      last_area_ = inner_->area(X, F, dir, volume);
       last_X_ = X;
       last_c_ = c;
       last_dir_ = dir;

@@ -121,6 +121,7 @@ void Simulation::set_state(const Vertices& X, const Vertices& Vel) {
   X_ = X;
   Vel_ = Vel;
   have_acceleration_ = false;
+  ++steps_state_;
 }
 
 Eigen::Vector3d Simulation::mass_centroid(const Vertices& X) const {
@@ -150,11 +151,14 @@ double Simulation::ambient_pressure() const {
 }
 
 void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out) {
+  explicit_forces(X, Vel, enclosed_volume(X, env_.rest.F()), out);
+}
+
+void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, double V, Vertices& out) {
   // Gravity on envelope and gas, buoyancy, drag, air damping: everything but springs, gas
   // pressure and edge damping, each spread over the vertices by mass.
   const Eigen::Vector3d c = mass_centroid(X);
   const AirState air = envr_.ambient.at(c.z());
-  const double V = enclosed_volume(X, env_.rest.F());
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   const double total_mass = env_.total_mass + gas_mass;
   Eigen::Vector3d whole = total_mass * envr_.gravity;
@@ -162,7 +166,7 @@ void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, Vertice
   const Eigen::Vector3d v = Vel.transpose() * env_.weight;
   const Eigen::Vector3d u = v - envr_.wind;
   if (envr_.drag_coefficient > 0 && u.squaredNorm() > 0 && drag_) {
-    last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized());
+    last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized(), V);
     whole += drag_force(envr_.drag_coefficient, air.density, u, last_drag_area_);
   }
   for (Eigen::Index i = 0; i < X.rows(); ++i) out.row(i) += env_.weight(i) * whole.transpose();
@@ -173,11 +177,18 @@ void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, Vertice
 }
 
 void Simulation::forces(const Vertices& X, const Vertices& Vel, Vertices& out) {
-  Potential U(env_, popped() ? nullptr : &gas_, ambient_pressure());
-  U.gradient(X, out);
-  out = -out;
-  edge_damping_forces(env_.rest.edges(), opt_.edge_damping, X, Vel, out);
-  explicit_forces(X, Vel, out);
+  // The same forces as −∇U (potential.hpp) + edge damping + explicit_forces, in two passes:
+  // springs and damping over the edges, volume and its gradient over the faces.
+  out.setZero(X.rows(), 3);
+  spring_damping_forces(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, opt_.edge_damping, X, Vel, out);
+  // check() left the volume and its gradient of the current state; recompute only for others.
+  const bool cached = &X == &X_ && volume_state_ == steps_state_;
+  const double V = cached ? volume_ : volume_and_gradient(env_.rest.F(), X, grad_volume_);
+  if (!popped()) {
+    const double gauge = gas_.pressure(V) - envr_.ambient.at(mass_centroid(X).z()).pressure;
+    out += gauge * grad_volume_;
+  }
+  explicit_forces(X, Vel, V, out);
 }
 
 void Simulation::substep(double h) {
@@ -185,7 +196,7 @@ void Simulation::substep(double h) {
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   inv_mass_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) inv_mass_(i) = 1.0 / (env_.mass(i) + gas_mass * env_.weight(i));
-  Vertices Fo(n, 3);
+  Vertices& Fo = force_buffer_;
   switch (opt_.integrator) {
     case Integrator::ExplicitEuler:
       forces(X_, Vel_, Fo);
@@ -204,6 +215,7 @@ void Simulation::substep(double h) {
       }
       Vel_ += 0.5 * h * A_;
       X_ += h * Vel_;
+      ++steps_state_;        // X_ moved: the cached volume is stale
       forces(X_, Vel_, Fo);  // velocity-dependent forces use the half-step velocity
       A_ = inv_mass_.asDiagonal() * Fo;
       Vel_ += 0.5 * h * A_;
@@ -213,6 +225,7 @@ void Simulation::substep(double h) {
       implicit_step(h);
       break;
   }
+  ++steps_state_;  // X_ moved: the cached volume is stale
   if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   time_ += h;
 }
@@ -252,22 +265,26 @@ void Simulation::implicit_step(double h) {
 void Simulation::step() {
   const double h = opt_.dt / opt_.substeps;
   for (int s = 0; s < opt_.substeps; ++s) {
-    const Vertices X0 = X_, V0 = Vel_;
+    X_prev_ = X_;
+    V_prev_ = Vel_;
     const double t0 = time_, n0 = gas_.moles;
+    const Eigen::VectorXd lengths0 = lengths_;
     try {
       substep(h);
-      check(h, X0);
+      check(h);
     } catch (const SolverDiverged&) {
-      X_ = X0;  // leave the last good state in place: no NaN reaches an output
-      Vel_ = V0;
+      X_ = X_prev_;  // leave the last good state in place: no NaN reaches an output
+      Vel_ = V_prev_;
+      ++steps_state_;
       time_ = t0;
       gas_.moles = n0;
+      lengths_ = lengths0;
       throw;
     }
-    // Popping: the most stretched edge past pop_stretch.
+    // Popping: the most stretched edge past pop_stretch (from check's pass over the edges).
     if (!popped()) {
-      int edge = -1;
-      const double stretch = max_stretch(env_.rest.edges(), env_.rest.rest_lengths(), X_, &edge);
+      const int edge = survey_.max_stretch_edge;
+      const double stretch = survey_.max_stretch;
       if (stretch > opt_.pop_stretch) {
         PopEvent ev;
         ev.time = time_;
@@ -285,44 +302,38 @@ void Simulation::step() {
   ++steps_;
 }
 
-void Simulation::check(double h, const Vertices& before) {
+void Simulation::check(double h) {
   if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, "a coordinate or velocity became non-finite");
+  survey_ = survey_edges(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, lengths_);
   // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
   // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must
   // not be mistaken for a pop. (Fast physical motion, such as the recoil after a pop, is left
   // alone below the limit and with the unconditionally stable implicit Euler.)
-  if (opt_.integrator != Integrator::ImplicitEuler) {
-    const Edges& E = env_.rest.edges();
-    double jump = 0;
-    int where = -1;
-    for (Eigen::Index e = 0; e < E.rows(); ++e) {
-      const double now = (X_.row(E(e, 1)) - X_.row(E(e, 0))).norm();
-      const double was = (before.row(E(e, 1)) - before.row(E(e, 0))).norm();
-      const double d = std::abs(now - was) / env_.rest.rest_lengths()(e);
-      if (d > jump) {
-        jump = d;
-        where = static_cast<int>(e);
-      }
-    }
-    if (jump > 0.1 && h > stability_limit())
-      diverge(h, "edge " + std::to_string(where) + " changed length by " + num(jump) +
-                     " of its rest length in one substep (more than 0.1), with the step beyond "
-                     "the stability limit");
-  }
-  const double V = enclosed_volume(X_, env_.rest.F());
+  if (opt_.integrator != Integrator::ImplicitEuler && survey_.max_jump > 0.1 && h > stability_limit())
+    diverge(h, "edge " + std::to_string(survey_.max_jump_edge) + " changed length by " + num(survey_.max_jump) +
+                   " of its rest length in one substep (more than 0.1), with the step beyond "
+                   "the stability limit");
+  const double V = volume_and_gradient(env_.rest.F(), X_, grad_volume_);
+  volume_ = V;
+  volume_state_ = ++steps_state_;  // valid until X_ changes again
   if (!(V > 0)) diverge(h, "the enclosed volume inverted (" + num(V) + " m^3)");
   // Kinetic energy of the motion relative to the centroid. Numerical instability shows as this
   // energy multiplying step after step (by (hω)² per step beyond the limit), or growing past any
   // physical budget: the most the gas ever held (max p V = n R T for an isothermal gas) plus
   // the springs' initial energy.
-  const Eigen::Vector3d vc = Vel_.transpose() * env_.weight;
-  double internal = 0;
   const double gas_mass = popped() ? 0.0 : gas_.mass();
-  for (Eigen::Index i = 0; i < X_.rows(); ++i)
-    internal += 0.5 * (env_.mass(i) + gas_mass * env_.weight(i)) * (Vel_.row(i) - vc.transpose()).squaredNorm();
+  double mv2 = 0;
+  Eigen::Vector3d mv = Eigen::Vector3d::Zero();
+  double m_total = 0;
+  for (Eigen::Index i = 0; i < X_.rows(); ++i) {
+    const double mi = env_.mass(i) + gas_mass * env_.weight(i);
+    mv2 += mi * Vel_.row(i).squaredNorm();
+    mv += mi * Vel_.row(i).transpose();
+    m_total += mi;
+  }
+  const double internal = std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total));
   if (!popped()) budget_ = std::max(budget_, gas_.pressure(V) * V);
-  if (budget_ == 0.0)
-    budget_ = spring_energy(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, nullptr) + 1e-9;
+  if (budget_ == 0.0) budget_ = survey_.spring_energy + 1e-9;
   const bool multiplying = internal > 2.0 * last_internal_ && internal > 1e-6 * budget_;
   growth_run_ = multiplying ? growth_run_ + 1 : 0;
   last_internal_ = internal;

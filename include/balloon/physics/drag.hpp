@@ -19,8 +19,9 @@ class DragAreaMethod {
   virtual ~DragAreaMethod() = default;
   /// Short name: "sphere", "projection", "silhouette".
   virtual std::string name() const = 0;
-  /// A⊥ (m²) of the closed mesh (X #V by 3, F #F by 3) seen along `dir` (unit length).
-  virtual double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir) = 0;
+  /// A⊥ (m²) of the closed mesh (X #V by 3, F #F by 3) seen along `dir` (unit length);
+  /// `volume` is its enclosed volume, which the caller has at hand (the sphere method needs it).
+  virtual double area(const Vertices& X, const Faces& F, const Eigen::Vector3d& dir, double volume) = 0;
   /// How many times the area was really computed, and how many times it was asked for (a cached
   /// method answers some requests from its last evaluation).
   virtual long evaluations() const { return requests_; }

@@ -41,6 +41,28 @@ void volume_hessian_times(const Faces& F, const Vertices& X, const Vertices& P, 
 void edge_damping_forces(const Edges& E, double c, const Vertices& X, const Vertices& Vel,
                          Vertices& out);
 
+/// Spring plus edge-damping forces in one pass over the edges (the solver's hot loop): accumulates
+/// k (L − L0) ê − c ((v_i − v_j)·ê) ê on i and the opposite on j into `out`.
+void spring_damping_forces(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                           double c, const Vertices& X, const Vertices& Vel, Vertices& out);
+
+/// Enclosed volume (relative to the vertex centroid) and its gradient ∇V (overwritten, #V by 3)
+/// in one pass over the faces.
+double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV);
+
+/// What one pass over the edges says about a state: spring energy, the largest L/L0 and where,
+/// and the largest |L − L_before| / L0 against the lengths of the previous pass (`lengths`, #E,
+/// updated in place; pass an empty vector the first time).
+struct EdgeSurvey {
+  double spring_energy = 0;
+  double max_stretch = 0;
+  int max_stretch_edge = -1;
+  double max_jump = 0;
+  int max_jump_edge = -1;
+};
+EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                        const Vertices& X, Eigen::VectorXd& lengths);
+
 /// Largest L / L0 over all edges, and the edge where it occurs.
 double max_stretch(const Edges& E, const Eigen::VectorXd& rest, const Vertices& X, int* edge);
 

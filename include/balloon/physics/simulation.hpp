@@ -11,6 +11,7 @@
 #include "balloon/physics/atmosphere.hpp"
 #include "balloon/physics/drag.hpp"
 #include "balloon/physics/envelope.hpp"
+#include "balloon/physics/forces.hpp"
 #include "balloon/physics/gas.hpp"
 
 namespace balloon {
@@ -135,8 +136,9 @@ class Simulation {
   void substep(double h);
   void forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // all forces, N
   void explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // non-potential
+  void explicit_forces(const Vertices& X, const Vertices& Vel, double volume, Vertices& out);
   void implicit_step(double h);
-  void check(double h, const Vertices& before);
+  void check(double h);
   [[noreturn]] void diverge(double h, const std::string& why);
   double ambient_pressure() const;
   double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex
@@ -156,6 +158,11 @@ class Simulation {
   double last_drag_area_ = 0;
   int newton_iterations_ = 0, cg_iterations_ = 0;
   double budget_ = 0, last_internal_ = 0;  // divergence detection (check)
+  Vertices X_prev_, V_prev_, force_buffer_, grad_volume_;  // per-step buffers, allocated once
+  Eigen::VectorXd lengths_;                                // edge lengths at the last check
+  EdgeSurvey survey_;
+  double volume_ = 0;             // volume of X_ when volume_state_ == steps_state_ (grad in grad_volume_)
+  long volume_state_ = -1, steps_state_ = 0;
   int growth_run_ = 0;
 };
 
