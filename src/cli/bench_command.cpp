@@ -17,6 +17,7 @@
 #include "balloon/physics/equilibrium.hpp"
 #include "balloon/physics/simulation.hpp"
 #include "cli/commands.hpp"
+#include "cli/study.hpp"
 
 namespace balloon::cli {
 namespace {
@@ -24,6 +25,9 @@ namespace {
 struct BenchArgs {
   int level = 5;
   int repeats = 15;
+  int min_level = 2, max_level = 4;
+  bool quick = false;
+  std::string out = "docs/bench";
 };
 
 double median(std::vector<double> v) {
@@ -154,6 +158,18 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   step->add_option("--level", a->level, "Icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
   step->add_option("--repeats", a->repeats, "Batches per integrator")->capture_default_str()->check(CLI::Range(1, 1000));
   step->callback([a, &run] { run = [a] { return bench_step(*a); }; });
+  CLI::App* integ = cmd->add_subcommand("integrators", "Error against wall time per integrator and level, and stability limits (CSV + charts)");
+  integ->add_option("--min-level", a->min_level, "Smallest icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
+  integ->add_option("--max-level", a->max_level, "Largest icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
+  integ->add_option("--out", a->out, "Folder for the CSVs and PNG charts")->capture_default_str();
+  integ->add_flag("--quick", a->quick, "Shorter runs (for a smoke test)");
+  integ->callback([a, &run] {
+    run = [a] {
+      study_integrators(a->out, a->min_level, a->max_level, a->quick);
+      render_charts(a->out);
+      return kOk;
+    };
+  });
 }
 
 }  // namespace balloon::cli

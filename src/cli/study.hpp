@@ -1,0 +1,16 @@
+#pragma once
+// Private to the balloon binary: the speed-against-accuracy studies behind `balloon bench`.
+
+#include <string>
+
+namespace balloon::cli {
+
+/// Integrators: error against wall time on (a) a damped inflation measured against the static
+/// solver and (b) a rising, drifting balloon against a fine-dt reference; and the largest stable
+/// dt per integrator and level by bisection next to 2/ω_max. Writes CSVs into `dir`.
+void study_integrators(const std::string& dir, int min_level, int max_level, bool quick);
+
+/// Renders every chart in `dir` with gnuplot (pngcairo) from the CSVs there.
+void render_charts(const std::string& dir);
+
+}  // namespace balloon::cli
