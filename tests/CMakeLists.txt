@@ -52,6 +52,7 @@ add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_t
 add_test(NAME cli.simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:balloon>)
+add_test(NAME cli.bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh $<TARGET_FILE:balloon>)
 set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh

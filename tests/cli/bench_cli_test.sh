@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# `balloon bench` runs end to end (small levels), writes its CSVs and charts, and the stability
+# bisection agrees with the 2/omega_max estimate for the symplectic integrators.
+# Usage: bench_cli_test.sh /path/to/balloon
+set -u
+balloon="$1"
+fail=0
+tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
+check() { local name="$1"; shift; if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fail=1; fi; }
+quiet() { "$@" >>"$tmp/log" 2>&1 || { tail -20 "$tmp/log"; return 1; }; }
+check integrators_runs quiet "$balloon" bench integrators --min-level 1 --max-level 1 --quick --out "$tmp/b"
+for f in integrators_inflation.csv integrators_rising.csv stability.csv integrators_inflation.png integrators_rising.png stability.png; do
+  check "wrote $f" test -s "$tmp/b/$f"
+done
+check png_signature bash -c "head -c 8 '$tmp/b/stability.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check symplectic_limit_matches_estimate awk -F, '$2 == "symplectic_euler" { found = 1; if ($5 < 0.8 || $5 > 1.25) bad = 1 } END { exit !(found && !bad) }' "$tmp/b/stability.csv"
+check explicit_euler_below_symplectic awk -F, '$2 == "explicit_euler" { e = $5 } $2 == "symplectic_euler" { s = $5 } END { exit !(e < 0.5 * s) }' "$tmp/b/stability.csv"
+check implicit_converges awk -F, '$2 == "implicit_euler" && $7 == "ok" { n++; if ($6 > 1e-6) bad = 1 } END { exit !(n > 0 && !bad) }' "$tmp/b/integrators_inflation.csv"
+check step_runs quiet "$balloon" bench step --level 2 --repeats 1
+check silhouette_runs quiet "$balloon" bench silhouette --level 2 --repeats 1
+exit $fail
