@@ -1,6 +1,6 @@
 set terminal pngcairo size 900,560 font 'sans,10' noenhanced
 set datafile separator ','
-set key outside right
+set key outside right font ',8'
 set grid
 set logscale xy
 set output 'integrators_inflation.png'

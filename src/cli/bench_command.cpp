@@ -163,6 +163,15 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   integ->add_option("--max-level", a->max_level, "Largest icosphere level")->capture_default_str()->check(CLI::Range(0, 6));
   integ->add_option("--out", a->out, "Folder for the CSVs and PNG charts")->capture_default_str();
   integ->add_flag("--quick", a->quick, "Shorter runs (for a smoke test)");
+  CLI::App* drag = cmd->add_subcommand("drag", "Drag-area error against cost per method, and geometry error and validation cost (CSV + charts)");
+  drag->add_option("--out", a->out, "Folder for the CSVs and PNG charts")->capture_default_str();
+  drag->callback([a, &run] {
+    run = [a] {
+      study_drag_and_geometry(a->out, "meshes");
+      render_charts(a->out);
+      return kOk;
+    };
+  });
   integ->callback([a, &run] {
     run = [a] {
       study_integrators(a->out, a->min_level, a->max_level, a->quick);

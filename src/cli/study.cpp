@@ -1,5 +1,6 @@
 #include "cli/study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +13,12 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/geometry/silhouette.hpp"
+#include "balloon/geometry/validation.hpp"
 #include "balloon/io/export.hpp"
+#include "balloon/io/import.hpp"
+#include "balloon/physics/drag.hpp"
 #include "balloon/physics/equilibrium.hpp"
 #include "balloon/physics/simulation.hpp"
 
@@ -176,6 +182,89 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
   write_file_atomically((fs::path(dir) / "stability.csv").string(), stability);
 }
 
+void study_drag_and_geometry(const std::string& dir, const std::string& meshes_dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  auto seconds = [](auto&& f, int repeats) {
+    std::vector<double> t;
+    for (int r = 0; r < repeats; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      f();
+      t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+  };
+  // Shapes: an ellipsoid (convex) and the project's concave envelopes, each seen from its side.
+  struct Shape {
+    std::string name;
+    Vertices X;
+    Faces F;
+    Eigen::Vector3d dir;
+  };
+  std::vector<Shape> shapes;
+  {
+    TriMesh m = icosphere(5, 1.0);
+    Vertices X = m.V();
+    X.col(0) *= 0.3;
+    X.col(1) *= 0.2;
+    X.col(2) *= 0.1;
+    shapes.push_back({"ellipsoid (convex)", X, m.F(), Eigen::Vector3d(0.2, 0.3, 0.93).normalized()});
+  }
+  for (const char* f : {"bear.obj", "twisty_long.obj", "heart_foil.obj"}) {
+    const fs::path p = fs::path(meshes_dir) / f;
+    if (!fs::exists(p)) continue;
+    ImportResult r = import_mesh(p.string());
+    shapes.push_back({std::string(f) + " (concave)", r.V, r.F, Eigen::Vector3d(0.1, 1.0, 0.2).normalized()});
+  }
+  std::string csv = "shape,method,rays,seconds,area,relative_error\n";
+  char row[320];
+  for (const Shape& s : shapes) {
+    SilhouetteCaster caster(s.F, s.X.rows());
+    caster.update(s.X);
+    SilhouetteOptions fine;
+    fine.grid = 1024;
+    fine.refine = 16;
+    const double ref = caster.area(s.dir, fine).area;
+    const double V = enclosed_volume(s.X, s.F);
+    double a = 0;
+    double t = seconds([&] { a = equal_volume_sphere_area(enclosed_volume(s.X, s.F)); }, 9);
+    std::snprintf(row, sizeof row, "%s,sphere,0,%.6g,%.8g,%.6g\n", s.name.c_str(), t, a, a / ref - 1);
+    csv += row;
+    t = seconds([&] { a = face_projection_area(s.X, s.F, s.dir); }, 9);
+    std::snprintf(row, sizeof row, "%s,projection,0,%.6g,%.8g,%.6g\n", s.name.c_str(), t, a, a / ref - 1);
+    csv += row;
+    for (int refine : {1, 8}) {
+      for (int grid : {16, 32, 64, 128, 256, 512}) {
+        SilhouetteOptions o;
+        o.grid = grid;
+        o.refine = refine;
+        SilhouetteResult res;
+        t = seconds([&] { caster.update(s.X); res = caster.area(s.dir, o); }, 5);
+        std::snprintf(row, sizeof row, "%s,%s,%ld,%.6g,%.8g,%.6g\n", s.name.c_str(), refine > 1 ? "silhouette_refined" : "silhouette",
+                      res.rays, t, res.area, res.area / ref - 1);
+        csv += row;
+      }
+    }
+    (void)V;
+    std::printf("drag area: %s done (reference %.6g m^2)\n", s.name.c_str(), ref);
+  }
+  write_file_atomically((fs::path(dir) / "drag_area.csv").string(), csv);
+
+  std::string geo = "level,vertices,faces,volume_error,area_error,validate_seconds,measure_seconds\n";
+  for (int level = 0; level <= 6; ++level) {
+    const TriMesh m = icosphere(level, 1.0);
+    const double pi = 3.14159265358979323846;
+    double vol = 0, area = 0;
+    const double tm = seconds([&] { vol = enclosed_volume(m); area = surface_area(m); }, 9);
+    const double tv = seconds([&] { validate(m); }, level >= 5 ? 3 : 7);
+    std::snprintf(row, sizeof row, "%d,%d,%d,%.6g,%.6g,%.6g,%.6g\n", level, m.num_vertices(), m.num_faces(),
+                  std::abs(vol / (4.0 / 3.0 * pi) - 1), std::abs(area / (4 * pi) - 1), tv, tm);
+    geo += row;
+  }
+  write_file_atomically((fs::path(dir) / "geometry.csv").string(), geo);
+}
+
 void render_charts(const std::string& dir) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
@@ -196,7 +285,7 @@ void render_charts(const std::string& dir) {
     if (std::system(cmd.c_str()) != 0) throw IoError(gp.string() + ": gnuplot failed (is gnuplot-nox installed?)");
     std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
   };
-  const std::string head = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset key outside right\nset grid\nset logscale xy\n";
+  const std::string head = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset key outside right font ',8'\nset grid\nset logscale xy\n";
   auto series = [&](const std::string& file, int xcol, int ycol) {
     std::string s = "plot ";
     const char* names[] = {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"};
@@ -216,6 +305,32 @@ void render_charts(const std::string& dir) {
   if (fs::exists(d / "integrators_rising.csv"))
     plot("integrators_rising", head + "set output 'integrators_rising.png'\nset title 'Rising, drifting balloon: centroid error against a fine-dt reference vs wall time'\nset xlabel 'wall time (s)'\nset ylabel 'position error (m)'\n" +
                                   series("integrators_rising.csv", 5, 6));
+  if (fs::exists(d / "drag_area.csv")) {
+    std::string script = head + "set output 'drag_area.png'\nset title 'Drag area: |error| against cost (reference: silhouette, 1024 grid, 16x16 outline)'\n"
+                                "set xlabel 'seconds per evaluation (median)'\nset ylabel '|A/A_ref - 1|'\nset yrange [1e-7:2]\nplot ";
+    std::set<std::string> shapes;
+    {
+      std::ifstream in(d / "drag_area.csv");
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line)) shapes.insert(line.substr(0, line.find(',')));
+    }
+    bool first = true;
+    for (const std::string& sh : shapes)
+      for (const char* m : {"sphere", "projection", "silhouette", "silhouette_refined"}) {
+        if (!first) script += ", \\\n     ";
+        first = false;
+        script += "'drag_area.csv' using ((strcol(1) eq '" + sh + "' && strcol(2) eq '" + m + "') ? $4 : 1/0):(abs($6) < 1e-7 ? 1e-7 : abs($6)) with linespoints title '" + sh + ": " + m + "'";
+      }
+    plot("drag_area", script + "\n");
+  }
+  if (fs::exists(d / "geometry.csv"))
+    plot("geometry", head + "set output 'geometry.png'\nset title 'Icosphere: volume and area error, and the cost of validation, against size'\n"
+                            "set xlabel 'faces'\nset ylabel 'relative error / seconds'\n"
+                            "plot 'geometry.csv' using 3:4 with linespoints title 'volume error', \\\n"
+                            "     'geometry.csv' using 3:5 with linespoints title 'area error', \\\n"
+                            "     'geometry.csv' using 3:6 with linespoints title 'validation (s, CGAL incl. self-intersections)', \\\n"
+                            "     'geometry.csv' using 3:7 with linespoints title 'volume + area (s, ours)'\n");
   if (fs::exists(d / "stability.csv"))
     plot("stability", "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset grid\nset output 'stability.png'\nset key top left\n"
                       "set title 'Largest stable dt (bisection, undamped) against the estimate 2/w_max'\nset xlabel 'icosphere level'\nset ylabel 'largest stable dt / (2/w_max)'\nset xtics 1\nset yrange [0:*]\n"

@@ -10,6 +10,11 @@ namespace balloon::cli {
 /// dt per integrator and level by bisection next to 2/ω_max. Writes CSVs into `dir`.
 void study_integrators(const std::string& dir, int min_level, int max_level, bool quick);
 
+/// Drag area: error against cost of sphere, face projection and silhouette (several ray counts)
+/// on a convex (ellipsoid) and concave envelopes (the project's meshes, if found under
+/// `meshes_dir`); geometry: volume and area error and validation cost against icosphere level.
+void study_drag_and_geometry(const std::string& dir, const std::string& meshes_dir);
+
 /// Renders every chart in `dir` with gnuplot (pngcairo) from the CSVs there.
 void render_charts(const std::string& dir);
 
