@@ -55,6 +55,7 @@ add_library(balloon_geometry STATIC
   src/geometry/repair.cpp
   src/geometry/embree_scene.cpp
   src/geometry/silhouette.cpp
+  src/geometry/sphere_meshes.cpp
 )
 target_include_directories(balloon_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_geometry
@@ -65,7 +66,7 @@ set_source_files_properties(
   src/geometry/repair.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_CGAL_WARNINGS}")
 set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp src/geometry/weld.cpp
-  src/geometry/embree_scene.cpp src/geometry/silhouette.cpp
+  src/geometry/embree_scene.cpp src/geometry/silhouette.cpp src/geometry/sphere_meshes.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_WARNINGS}")
 
 # --- balloon_io: mesh readers (own + assimp), the import policy, OBJ/PLY export -----------------

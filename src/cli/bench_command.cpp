@@ -172,6 +172,14 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
       return kOk;
     };
   });
+  CLI::App* meshes = cmd->add_subcommand("meshes", "Icosphere against UV sphere and subdivided octahedron: volume error, strain spread");
+  meshes->add_option("--out", a->out, "Folder for the CSV")->capture_default_str();
+  meshes->callback([a, &run] {
+    run = [a] {
+      study_mesh_types(a->out);
+      return kOk;
+    };
+  });
   integ->callback([a, &run] {
     run = [a] {
       study_integrators(a->out, a->min_level, a->max_level, a->quick);

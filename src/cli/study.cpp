@@ -15,6 +15,7 @@
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/geometry/silhouette.hpp"
+#include "balloon/geometry/sphere_meshes.hpp"
 #include "balloon/geometry/validation.hpp"
 #include "balloon/io/export.hpp"
 #include "balloon/io/import.hpp"
@@ -263,6 +264,45 @@ void study_drag_and_geometry(const std::string& dir, const std::string& meshes_d
     geo += row;
   }
   write_file_atomically((fs::path(dir) / "geometry.csv").string(), geo);
+}
+
+void study_mesh_types(const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  struct Candidate {
+    std::string type;
+    TriMesh mesh;
+  };
+  const double r = 0.15, pi = 3.14159265358979323846;
+  std::vector<Candidate> all;
+  all.push_back({"icosphere L3", icosphere(3, r)});
+  all.push_back({"uv_sphere 21x32", uv_sphere(21, 32, r)});
+  all.push_back({"octahedron n13", octahedron_sphere(13, r)});
+  all.push_back({"icosphere L4", icosphere(4, r)});
+  all.push_back({"uv_sphere 41x64", uv_sphere(41, 64, r)});
+  all.push_back({"octahedron n25", octahedron_sphere(25, r)});
+  std::string csv = "mesh,vertices,volume_error,rest_edge_max_over_min,strain_min,strain_max,strain_max_over_min,strain_cv,stretch,lattice_deviation\n";
+  std::printf("%-18s %8s %12s %10s %10s %10s %9s %8s %10s\n", "mesh", "vertices", "vol. error", "L0 max/min", "strain min", "strain max", "max/min", "cv", "vs lattice");
+  for (const Candidate& c : all) {
+    Material m;
+    m.k = 300;
+    const EnvelopeModel env = make_envelope(c.mesh, 0.004, m);
+    const Gas gas = fill(env, 2.0);
+    const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+    const Eigen::VectorXd strain = edge_strains(env.rest, eq.X);
+    const double mean = strain.mean();
+    const double cv = std::sqrt((strain.array() - mean).square().mean()) / mean;
+    const double verr = enclosed_volume(c.mesh) / (4.0 / 3.0 * pi * r * r * r) - 1.0;
+    const double lattice = 2.0 * std::sqrt(3.0) * 300.0 * (eq.stretch - 1.0) / (r * eq.stretch * eq.stretch);
+    const double l0ratio = c.mesh.rest_lengths().maxCoeff() / c.mesh.rest_lengths().minCoeff();
+    char row[400];
+    std::snprintf(row, sizeof row, "%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", c.type.c_str(), c.mesh.num_vertices(), verr, l0ratio,
+                  strain.minCoeff(), strain.maxCoeff(), strain.maxCoeff() / strain.minCoeff(), cv, eq.stretch, eq.gauge / lattice - 1.0);
+    csv += row;
+    std::printf("%-18s %8d %12.3e %10.3f %10.4f %10.4f %9.3f %8.3f %+9.2f%%\n", c.type.c_str(), c.mesh.num_vertices(), verr, l0ratio,
+                strain.minCoeff(), strain.maxCoeff(), strain.maxCoeff() / strain.minCoeff(), cv, 100 * (eq.gauge / lattice - 1.0));
+  }
+  write_file_atomically((fs::path(dir) / "mesh_types.csv").string(), csv);
 }
 
 void render_charts(const std::string& dir) {

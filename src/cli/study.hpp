@@ -15,6 +15,10 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
 /// `meshes_dir`); geometry: volume and area error and validation cost against icosphere level.
 void study_drag_and_geometry(const std::string& dir, const std::string& meshes_dir);
 
+/// Mesh type: icosphere against a UV sphere and a subdivided octahedron at (nearly) equal vertex
+/// counts: rest volume error, and the spread of edge strain at the static equilibrium.
+void study_mesh_types(const std::string& dir);
+
 /// Renders every chart in `dir` with gnuplot (pngcairo) from the CSVs there.
 void render_charts(const std::string& dir);
 
