@@ -11,7 +11,7 @@ using namespace balloon;
 
 TEST_CASE("UV spheres and subdivided octahedra: counts, validity, convergence to the sphere", "[sphere_meshes]") {
   const double pi = 3.14159265358979323846;
-  double last = 1;
+  double last = 1, last_uv = 0;
   for (int n : {4, 8, 16, 32}) {
     const TriMesh u = uv_sphere(n, 2 * n, 1.0);
     CHECK(u.num_vertices() == (n - 1) * 2 * n + 2);
@@ -24,7 +24,10 @@ TEST_CASE("UV spheres and subdivided octahedra: counts, validity, convergence to
     const double err = std::abs(enclosed_volume(o) / (4.0 / 3.0 * pi) - 1.0);
     CHECK(err < last);
     last = err;
-    CHECK(std::abs(enclosed_volume(u) / (4.0 / 3.0 * pi) - 1.0) < 2.5 / (n * n));
+    // Second order: the UV sphere's volume error falls 4x each time the resolution doubles.
+    const double uv = std::abs(enclosed_volume(u) / (4.0 / 3.0 * pi) - 1.0);
+    if (last_uv > 0) CHECK(last_uv / uv == Approx(4.0).epsilon(0.1));
+    last_uv = uv;
   }
   CHECK_THROWS_AS(uv_sphere(1, 8), InvalidInput);
   CHECK_THROWS_AS(octahedron_sphere(0), InvalidInput);
