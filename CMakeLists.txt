@@ -118,6 +118,19 @@ add_executable(balloon_make_meshes tools/make_meshes.cpp)
 target_link_libraries(balloon_make_meshes PRIVATE balloon_io balloon_geometry)
 target_compile_options(balloon_make_meshes PRIVATE ${BALLOON_WARNINGS})
 
+# The peer (issue 6): Bullet's soft body on the same icospheres, built when Debian's
+# libbullet-dev is installed (tools/install-deps.sh installs it).
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(BULLET IMPORTED_TARGET bullet)
+endif()
+if(BULLET_FOUND)
+  add_executable(balloon_bullet_peer tools/bullet_peer.cpp)
+  target_link_libraries(balloon_bullet_peer PRIVATE balloon_physics balloon_geometry PkgConfig::BULLET)
+else()
+  message(STATUS "Bullet not found: the balloon_bullet_peer benchmark is not built")
+endif()
+
 # --- tests -----------------------------------------------------------------------------------------
 if(BALLOON_BUILD_TESTS)
   enable_testing()

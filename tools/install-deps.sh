@@ -8,7 +8,7 @@ packages=(
   libembree-dev libtbb-dev libassimp-dev
   catch2 libcli11-dev nlohmann-json3-dev
   gnuplot-nox libpng-dev
-  clang-14 libfuzzer-14-dev
+  clang-14 libfuzzer-14-dev libbullet-dev
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
