@@ -55,24 +55,6 @@ nlohmann::json counts_json(const ValidationReport& report) {
   return counts;
 }
 
-/// A parsed `icosphere:LEVEL` spec; level -1 when the spec names a file.
-int icosphere_level(const std::string& spec) {
-  const std::string prefix = "icosphere:";
-  if (spec.rfind(prefix, 0) != 0) return -1;
-  const std::string rest = spec.substr(prefix.size());
-  size_t used = 0;
-  int level = -1;
-  try {
-    level = std::stoi(rest, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (rest.empty() || used != rest.size())
-    throw InvalidInput("'" + spec + "' is not a mesh spec: write icosphere:LEVEL with LEVEL 0.." +
-                       std::to_string(kMaxIcosphereLevel) + ", or give a mesh file");
-  return level;
-}
-
 double rel_diff(double a, double b) {
   const double scale = std::max(std::abs(a), std::abs(b));
   return scale == 0.0 ? 0.0 : std::abs(a - b) / scale;
@@ -82,7 +64,7 @@ std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
 int run_check(const CheckArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int level = icosphere_level(args.mesh);
+  const int level = icosphere_spec_level(args.mesh);
   Vertices V;
   Faces F;
   ImportReport import_report;

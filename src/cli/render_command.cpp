@@ -28,8 +28,8 @@ struct RenderArgs {
 
 /// A mesh as stored (frames keep their vertex order), or an icosphere.
 void load(const std::string& spec, double radius, Vertices& V, Faces& F) {
-  if (spec.rfind("icosphere:", 0) == 0) {
-    const TriMesh m = icosphere(std::stoi(spec.substr(10)), radius);
+  if (const int level = icosphere_spec_level(spec); level >= 0) {
+    const TriMesh m = icosphere(level, radius);
     V = m.V();
     F = m.F();
     return;

@@ -65,6 +65,23 @@ Mesh split(const Mesh& in, double radius) {
 
 }  // namespace
 
+int icosphere_spec_level(const std::string& spec) {
+  const std::string prefix = "icosphere:";
+  if (spec.rfind(prefix, 0) != 0) return -1;
+  const std::string rest = spec.substr(prefix.size());
+  size_t used = 0;
+  int level = -1;
+  try {
+    level = std::stoi(rest, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (rest.empty() || used != rest.size())
+    throw InvalidInput("'" + spec + "' is not a mesh spec: write icosphere:LEVEL with LEVEL 0.." +
+                       std::to_string(kMaxIcosphereLevel) + ", or give a mesh file");
+  return level;
+}
+
 TriMesh icosphere(int level, double radius) {
   if (level < 0 || level > kMaxIcosphereLevel) {
     throw InvalidInput("icosphere level " + std::to_string(level) + " is out of range: use 0.." +

@@ -9,20 +9,13 @@
 namespace balloon {
 
 TriMesh scene_mesh(const Scene& s, ImportReport* report) {
-  const std::string prefix = "icosphere:";
-  if (s.mesh.rfind(prefix, 0) == 0) {
-    const std::string rest = s.mesh.substr(prefix.size());
-    size_t used = 0;
-    int level = -1;
-    try {
-      level = std::stoi(rest, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (rest.empty() || used != rest.size())
-      throw InvalidInput(s.name + ": 'envelope.mesh' \"" + s.mesh + "\" is not icosphere:LEVEL or a file");
-    return icosphere(level, s.radius);
+  int level = -1;
+  try {
+    level = icosphere_spec_level(s.mesh);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(s.name + ": 'envelope.mesh': " + e.what());
   }
+  if (level >= 0) return icosphere(level, s.radius);
   namespace fs = std::filesystem;
   fs::path p(s.mesh);
   if (p.is_relative() && !s.base_dir.empty()) p = fs::path(s.base_dir) / p;

@@ -36,15 +36,7 @@ double scaling_slope(const Potential& U, const Vertices& X0, const Eigen::RowVec
 }
 
 double spring_force_scale(const EnvelopeModel& env, const Vertices& X) {
-  const TriMesh& m = env.rest;
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(m.num_vertices());
-  for (int e = 0; e < m.num_edges(); ++e) {
-    const int i = m.edges()(e, 0), j = m.edges()(e, 1);
-    const double f = std::abs(env.stiffness(e) * ((X.row(j) - X.row(i)).norm() - m.rest_lengths()(e)));
-    sum(i) += f;
-    sum(j) += f;
-  }
-  return sum.maxCoeff();
+  return spring_force_sums(env.rest.edges(), env.rest.rest_lengths(), env.stiffness, X).maxCoeff();
 }
 
 }  // namespace

@@ -200,6 +200,18 @@ EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen
   return s;
 }
 
+Eigen::VectorXd spring_force_sums(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                  const Vertices& X) {
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(X.rows());
+  for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    const int i = E(e, 0), j = E(e, 1);
+    const double f = std::abs(k(e) * ((X.row(j) - X.row(i)).norm() - rest(e)));
+    sum(i) += f;
+    sum(j) += f;
+  }
+  return sum;
+}
+
 double max_stretch(const Edges& E, const Eigen::VectorXd& rest, const Vertices& X, int* edge) {
   double best = 0;
   int where = -1;

@@ -130,13 +130,7 @@ Eigen::Vector3d Simulation::mass_centroid(const Vertices& X) const {
 
 double Simulation::force_scale(const Vertices& X) const {
   const TriMesh& m = env_.rest;
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(m.num_vertices());
-  for (int e = 0; e < m.num_edges(); ++e) {
-    const int i = m.edges()(e, 0), j = m.edges()(e, 1);
-    const double f = std::abs(env_.stiffness(e) * ((X.row(j) - X.row(i)).norm() - m.rest_lengths()(e)));
-    sum(i) += f;
-    sum(j) += f;
-  }
+  Eigen::VectorXd sum = spring_force_sums(m.edges(), m.rest_lengths(), env_.stiffness, X);
   if (!popped()) {
     Vertices GV;
     volume_gradient(m.F(), X, GV);

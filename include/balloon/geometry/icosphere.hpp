@@ -2,6 +2,8 @@
 /// \file icosphere.hpp
 /// The subdivided icosahedron, the default balloon envelope.
 
+#include <string>
+
 #include "balloon/geometry/tri_mesh.hpp"
 
 namespace balloon {
@@ -19,5 +21,10 @@ constexpr int kMaxIcosphereLevel = 6;
 /// Throws InvalidInput if level is outside 0..kMaxIcosphereLevel or radius is not a positive
 /// finite number.
 TriMesh icosphere(int level, double radius = 1.0);
+
+/// The level of a mesh spec "icosphere:LEVEL", or -1 when `spec` does not start with
+/// "icosphere:" (it names a file). Throws InvalidInput for "icosphere:" followed by anything but
+/// a whole number (the range is checked by icosphere()).
+int icosphere_spec_level(const std::string& spec);
 
 }  // namespace balloon

@@ -63,6 +63,11 @@ struct EdgeSurvey {
 EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                         const Vertices& X, Eigen::VectorXd& lengths);
 
+/// Per vertex, the sum of the magnitudes |k_e (L − L0)| of its springs' forces (#V): the scale of
+/// the forces acting on it, which their net sum (zero at equilibrium) is measured against.
+Eigen::VectorXd spring_force_sums(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                  const Vertices& X);
+
 /// Largest L / L0 over all edges, and the edge where it occurs.
 double max_stretch(const Edges& E, const Eigen::VectorXd& rest, const Vertices& X, int* edge);
 
