@@ -56,5 +56,9 @@ add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_tes
 add_test(NAME cli.bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh $<TARGET_FILE:balloon>)
 set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)
+if(TARGET balloon_bullet_peer)
+  add_test(NAME tools.bullet_peer COMMAND balloon_bullet_peer 2)
+  set_tests_properties(tools.bullet_peer PROPERTIES PASS_REGULAR_EXPRESSION "implicit Euler, 2 s settled +0.00417 +1.0000000")
+endif()
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
   $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})
