@@ -188,14 +188,9 @@ int run_check(const CheckArgs& args) {
   } else {
     std::printf("verdict    NOT a valid envelope (%zu defect kinds):\n", report.defects.size());
     for (const Defect& d : report.defects) std::printf("  - %s\n", d.message.c_str());
-    if (from_file) {
-      if (report.has(DefectKind::DegenerateFaces))
-        std::printf("  try: --repair degenerate (removes the zero-area faces with CGAL)\n");
-      if (report.has(DefectKind::BoundaryEdges))
-        std::printf("  try: --repair stitch (if the open borders coincide) or --weld-tolerance 1e-6\n");
-      if (report.has(DefectKind::MultipleComponents))
-        std::printf("  try: --keep-largest (keeps the largest piece)\n");
-    }
+    if (from_file)
+      for (const Defect& d : report.defects)
+        if (const char* hint = repair_hint(d.kind)) std::printf("  try: %s\n", hint);
   }
   std::printf("\n%-16s %22s %22s %12s\n", "measure", "balloon", "CGAL", "rel. diff");
   if (can_reference) {

@@ -209,12 +209,12 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   // Unused vertices and degenerate faces (CGAL's exact collinearity predicate).
   // Faces that repeat a corner ("collapsed", e.g. after welding a sliver) are degenerate; their
   // remaining edges still count, as they do in CGAL's polygon-soup view.
-  std::vector<char> used(nv, 0), collapsed(nf, 0);
+  std::vector<char> used(nv, 0);
   for (size_t f = 0; f < nf; ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     used[a] = used[b] = used[c] = 1;
-    collapsed[f] = a == b || b == c || c == a;
-    if (collapsed[f] || CGAL::collinear(cgal::Point(V(a, 0), V(a, 1), V(a, 2)),
+    const bool collapsed = a == b || b == c || c == a;
+    if (collapsed || CGAL::collinear(cgal::Point(V(a, 0), V(a, 1), V(a, 2)),
                                     cgal::Point(V(b, 0), V(b, 1), V(b, 2)),
                                     cgal::Point(V(c, 0), V(c, 1), V(c, 2))))
       ++r.degenerate_faces;

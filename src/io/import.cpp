@@ -27,8 +27,9 @@ std::string worsened(const ValidationReport& a, const ValidationReport& b) {
   return out;
 }
 
-/// The option that fixes a defect, if the importer has one.
-const char* fix_option(DefectKind kind) {
+}  // namespace
+
+const char* repair_hint(DefectKind kind) {
   switch (kind) {
     case DefectKind::DegenerateFaces: return "--repair degenerate";
     case DefectKind::BoundaryEdges: return "--repair stitch (if the open borders coincide) or --weld-tolerance";
@@ -37,8 +38,6 @@ const char* fix_option(DefectKind kind) {
     default: return nullptr;
   }
 }
-
-}  // namespace
 
 std::string ImportReport::describe() const {
   std::ostringstream s;
@@ -54,7 +53,7 @@ std::string ImportReport::describe() const {
     s << "  verdict: NOT a valid envelope";
     for (const Defect& d : final.defects) {
       s << "\n    - " << d.message;
-      if (const char* opt = fix_option(d.kind)) s << " [balloon can try: " << opt << "]";
+      if (const char* opt = repair_hint(d.kind)) s << " [balloon can try: " << opt << "]";
     }
   }
   return s.str();

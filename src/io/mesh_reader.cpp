@@ -43,6 +43,12 @@ bool parse_double(std::string_view t, double& x) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
+/// Three numbers from tok[first], tok[first + 1], tok[first + 2] (false if missing or malformed).
+bool parse_xyz(const std::vector<std::string_view>& tok, size_t first, double p[3]) {
+  return tok.size() >= first + 3 && parse_double(tok[first], p[0]) && parse_double(tok[first + 1], p[1]) &&
+         parse_double(tok[first + 2], p[2]);
+}
+
 bool parse_long(std::string_view t, long& x) {
   if (!t.empty() && t[0] == '+') t.remove_prefix(1);
   const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
@@ -145,9 +151,7 @@ PolygonSoup parse_obj(std::string_view text, const std::string& name, const Read
     const std::string_view key = tok[0];
     if (key == "v") {
       double p[3];
-      if (tok.size() < 4 || !parse_double(tok[1], p[0]) || !parse_double(tok[2], p[1]) ||
-          !parse_double(tok[3], p[2]))
-        fail(name, at_line(lines.number()), "a vertex needs three numbers ('v x y z')");
+      if (!parse_xyz(tok, 1, p)) fail(name, at_line(lines.number()), "a vertex needs three numbers ('v x y z')");
       check_finite(name, at_line(lines.number()), p, limits);
       xyz.insert(xyz.end(), p, p + 3);
       if (static_cast<long>(xyz.size() / 3) > limits.max_vertices)
@@ -227,9 +231,7 @@ PolygonSoup parse_off(std::string_view text, const std::string& name, const Read
       fail(name, "", "the file ends after " + std::to_string(i) + " of " + std::to_string(nv) +
                          " vertices: it is truncated");
     double p[3];
-    if (tok.size() < 3 || !parse_double(tok[0], p[0]) || !parse_double(tok[1], p[1]) ||
-        !parse_double(tok[2], p[2]))
-      fail(name, at_line(lines.number()), "a vertex needs three numbers");
+    if (!parse_xyz(tok, 0, p)) fail(name, at_line(lines.number()), "a vertex needs three numbers");
     check_finite(name, at_line(lines.number()), p, limits);
     xyz.insert(xyz.end(), p, p + 3);
   }
@@ -537,8 +539,7 @@ PolygonSoup parse_stl(std::string_view text, const std::string& name, const Read
       facet.clear();
     } else if (tok[0] == "vertex") {
       double p[3];
-      if (!in_facet || tok.size() < 4 || !parse_double(tok[1], p[0]) || !parse_double(tok[2], p[1]) ||
-          !parse_double(tok[3], p[2]))
+      if (!in_facet || !parse_xyz(tok, 1, p))
         fail(name, at_line(lines.number()), "'vertex x y z' inside a facet expected");
       check_finite(name, at_line(lines.number()), p, limits);
       facet.push_back(static_cast<int>(xyz.size() / 3));

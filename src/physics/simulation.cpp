@@ -262,7 +262,7 @@ void Simulation::step() {
     X_prev_ = X_;
     V_prev_ = Vel_;
     const double t0 = time_, n0 = gas_.moles;
-    const Eigen::VectorXd lengths0 = lengths_;
+    lengths_prev_ = lengths_;
     try {
       substep(h);
       check(h);
@@ -272,7 +272,7 @@ void Simulation::step() {
       ++steps_state_;
       time_ = t0;
       gas_.moles = n0;
-      lengths_ = lengths0;
+      lengths_ = lengths_prev_;
       throw;
     }
     // Popping: the most stretched edge past pop_stretch (from check's pass over the edges).

@@ -60,6 +60,9 @@ struct ImportReport {
   std::string describe() const;
 };
 
+/// The import option that may repair a defect of this kind ("--repair degenerate", ...), or null.
+const char* repair_hint(DefectKind kind);
+
 /// The imported mesh, valid or not, with its report.
 struct ImportResult {
   Vertices V;  ///< #V by 3

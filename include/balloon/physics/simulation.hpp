@@ -159,7 +159,7 @@ class Simulation {
   int newton_iterations_ = 0, cg_iterations_ = 0;
   double budget_ = 0, last_internal_ = 0;  // divergence detection (check)
   Vertices X_prev_, V_prev_, force_buffer_, grad_volume_;  // per-step buffers, allocated once
-  Eigen::VectorXd lengths_;                                // edge lengths at the last check
+  Eigen::VectorXd lengths_, lengths_prev_;                 // edge lengths at the last check (and before)
   EdgeSurvey survey_;
   double volume_ = 0;             // volume of X_ when volume_state_ == steps_state_ (grad in grad_volume_)
   long volume_state_ = -1, steps_state_ = 0;
