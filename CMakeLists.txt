@@ -32,6 +32,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp 5.2 REQUIRED)
 find_package(embree 3.13 REQUIRED)
 find_package(PNG REQUIRED)
+# The explicit integrators split their passes over two threads when OpenMP is there (GCC's libgomp).
+find_package(OpenMP COMPONENTS CXX)
 
 # Warnings are set per target, never globally.
 set(BALLOON_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -98,6 +100,9 @@ add_library(balloon_physics STATIC
 )
 target_include_directories(balloon_physics PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_physics PUBLIC balloon_geometry)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(balloon_physics PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS})
 
 # --- the balloon command -------------------------------------------------------------------------

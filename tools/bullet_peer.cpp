@@ -122,6 +122,17 @@ int main(int argc, char** argv) {
     std::printf("%-34s %10.5f %14.3f %18.1f %16.3g\n", "Bullet btSoftBody (float, kPR=p0V0)", dt, b.ms_per_step, b.ms_per_step / dt,
                 b.volume / eq.volume);
   }
+  // Bullet's step costs more once its envelope runs away (its bounding-volume trees are rebuilt
+  // around ever larger boxes). With kPR = 0 the body stays bounded at its rest shape: that is
+  // Bullet's cost on a sane state, and the ratios below use it. (kPR = gauge x static volume,
+  // tried too, still runs away: the pressure impulse on a 0.4 mg node outruns one link iteration.)
+  std::vector<double> bounded_ms;
+  for (double dt : {1.0 / 240, 1.0 / 60, 1.0 / 30}) {
+    const BulletRun b = run_bullet(mesh, dt, 0.0, mass);
+    bounded_ms.push_back(b.ms_per_step);
+    std::printf("%-34s %10.5f %14.3f %18.1f %16.3g\n", "Bullet btSoftBody (kPR=0, bounded)", dt, b.ms_per_step, b.ms_per_step / dt,
+                b.volume / eq.volume);
+  }
   Environment e;
   e.gravity.setZero();
   e.buoyancy = false;
@@ -134,9 +145,16 @@ int main(int argc, char** argv) {
   o.dt = 0.5 * probe.stability_limit();
   Simulation sym(env, gas, e, o);
   sym.set_state(eq.X * 1.01, Vertices::Zero(eq.X.rows(), 3));  // breathing, as in bench step
-  const double sym_ms = balloon_ms_per_step(sym, 50);
-  std::printf("%-34s %10.3g %14.3f %18.1f %16.6f\n", "balloon symplectic Euler", o.dt, sym_ms, sym_ms / o.dt,
+  const double sym_ms = balloon_ms_per_step(sym, 100);
+  std::printf("%-34s %10.3g %14.3f %18.1f %16.6f\n", "balloon symplectic Euler, 1 thread", o.dt, sym_ms, sym_ms / o.dt,
               sym.diagnostics().volume / eq.volume);
+  SimulationOptions o2 = o;
+  o2.threads = 2;
+  Simulation sym2(env, gas, e, o2);
+  sym2.set_state(eq.X * 1.01, Vertices::Zero(eq.X.rows(), 3));
+  const double sym2_ms = balloon_ms_per_step(sym2, 100);
+  std::printf("%-34s %10.3g %14.3f %18.1f %16.6f\n", "balloon symplectic Euler, 2 threads", o2.dt, sym2_ms, sym2_ms / o2.dt,
+              sym2.diagnostics().volume / eq.volume);
   // Implicit Euler, damped, settled for 2 s first: its volume error at equilibrium.
   {
     SimulationOptions s2 = o;
@@ -156,7 +174,10 @@ int main(int argc, char** argv) {
   const double imp_ms = balloon_ms_per_step(imp, 3);
   std::printf("%-34s %10.5f %14.3f %18.1f %16.6f\n", "balloon implicit Euler", o.dt, imp_ms, imp_ms / o.dt,
               imp.diagnostics().volume / eq.volume);
-  std::printf("\nratios in this run: Bullet step / balloon symplectic step = %.2f; balloon implicit / Bullet per simulated second at 1/240 = %.2f\n",
-              bullet_ms[0] / sym_ms, imp_ms / bullet_ms[0]);
+  std::printf("\nratios in this run (dt 1/240; Bullet bounded / Bullet with kPR = p0V0):\n");
+  std::printf("  Bullet step / balloon symplectic step, 1 thread:  %.2f / %.2f\n", bounded_ms[0] / sym_ms, bullet_ms[0] / sym_ms);
+  std::printf("  Bullet step / balloon symplectic step, 2 threads: %.2f / %.2f (2-thread speed-up %.2f)\n", bounded_ms[0] / sym2_ms,
+              bullet_ms[0] / sym2_ms, sym_ms / sym2_ms);
+  std::printf("  balloon implicit Euler / Bullet, per simulated second: %.2f / %.2f\n", imp_ms / bounded_ms[0], imp_ms / bullet_ms[0]);
   return 0;
 }

@@ -98,10 +98,11 @@ int bench_silhouette(const BenchArgs& a) {
 }
 
 /// A party balloon at level L, inflated to its static equilibrium and breathing slightly.
-Simulation bench_balloon(int level, Integrator integrator, double dt) {
+Simulation bench_balloon(int level, Integrator integrator, double dt, int threads = 1) {
   Material mat;
   mat.k = 300;
-  EnvelopeModel env = make_envelope(icosphere(level, 0.15), 0.004, mat);
+  TriMesh ico = icosphere(level, 0.15);
+  EnvelopeModel env = make_envelope(ico, 0.004, mat);
   Gas gas;
   gas.moles = 2.0 * 101325.0 * env.rest_volume / (kGasConstant * gas.temperature);
   Environment e;
@@ -109,6 +110,7 @@ Simulation bench_balloon(int level, Integrator integrator, double dt) {
   o.integrator = integrator;
   o.dt = dt;
   o.edge_damping = 0.0005;
+  o.threads = threads;
   const EquilibriumResult eq = solve_equilibrium(env, gas, 101325.0);
   Simulation sim(env, gas, e, o);
   sim.set_state(1.01 * eq.X, Vertices::Zero(eq.X.rows(), 3));
@@ -123,15 +125,18 @@ int bench_step(const BenchArgs& a) {
     limit = probe.stability_limit();
   }
   std::printf("explicit stability limit 2/w_max = %.3g s\n", limit);
-  std::printf("%-18s %12s %14s %16s\n", "integrator", "dt (s)", "ms per step", "ms per sim. s");
+  std::printf("%-18s %8s %12s %14s %16s\n", "integrator", "threads", "dt (s)", "ms per step", "ms per sim. s");
   struct Row {
     Integrator integrator;
     double dt;
-    int batch;
+    int batch, threads;
   };
-  for (const Row row : {Row{Integrator::ExplicitEuler, 0.05 * limit, 50}, Row{Integrator::SymplecticEuler, 0.5 * limit, 50},
-                        Row{Integrator::VelocityVerlet, 0.5 * limit, 50}, Row{Integrator::ImplicitEuler, 1.0 / 240, 3}}) {
-    Simulation sim = bench_balloon(a.level, row.integrator, row.dt);
+  const Row rows[] = {{Integrator::ExplicitEuler, 0.05 * limit, 100, 1},  {Integrator::SymplecticEuler, 0.5 * limit, 100, 1},
+                      {Integrator::VelocityVerlet, 0.5 * limit, 100, 1},  {Integrator::ExplicitEuler, 0.05 * limit, 100, 2},
+                      {Integrator::SymplecticEuler, 0.5 * limit, 100, 2}, {Integrator::VelocityVerlet, 0.5 * limit, 100, 2},
+                      {Integrator::ImplicitEuler, 1.0 / 240, 3, 1}};
+  for (const Row row : rows) {
+    Simulation sim = bench_balloon(a.level, row.integrator, row.dt, row.threads);
     std::vector<double> per_step;
     for (int r = 0; r < a.repeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -139,7 +144,7 @@ int bench_step(const BenchArgs& a) {
       per_step.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / row.batch);
     }
     const double ms = 1e3 * median(per_step);
-    std::printf("%-18s %12.3g %14.4f %16.1f\n", integrator_name(row.integrator).c_str(), row.dt, ms, ms / row.dt);
+    std::printf("%-18s %8d %12.3g %14.4f %16.1f\n", integrator_name(row.integrator).c_str(), row.threads, row.dt, ms, ms / row.dt);
   }
   return kOk;
 }

@@ -101,49 +101,14 @@ void edge_damping_forces(const Edges& E, double c, const Vertices& X, const Vert
   }
 }
 
-void spring_damping_forces(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
-                           double c, const Vertices& X, const Vertices& Vel, Vertices& out) {
-  const Eigen::Index ne = E.rows();
-  const int* ed = E.data();
+double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
+                             Eigen::Index begin, Eigen::Index end, Vertices& GV) {
   const double* x = X.data();
-  const double* v = Vel.data();
-  double* f = out.data();
-  for (Eigen::Index e = 0; e < ne; ++e) {
-    const int i = ed[2 * e], j = ed[2 * e + 1];
-    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
-    const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv = 1.0 / L;
-    const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
-    // stretching rate (v_j − v_i)·ê; damping opposes it
-    const double rate = (v[3 * j] - v[3 * i]) * ux + (v[3 * j + 1] - v[3 * i + 1]) * uy + (v[3 * j + 2] - v[3 * i + 2]) * uz;
-    const double s = k(e) * (L - rest(e)) + c * rate;
-    f[3 * i] += s * ux;
-    f[3 * i + 1] += s * uy;
-    f[3 * i + 2] += s * uz;
-    f[3 * j] -= s * ux;
-    f[3 * j + 1] -= s * uy;
-    f[3 * j + 2] -= s * uz;
-  }
-}
-
-double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV) {
-  GV.setZero(X.rows(), 3);
-  const Eigen::Index nv = X.rows();
-  const double* x = X.data();
-  double rx = 0, ry = 0, rz = 0;  // vertex centroid: the reference point of the volume sum
-  for (Eigen::Index i = 0; i < nv; ++i) {
-    rx += x[3 * i];
-    ry += x[3 * i + 1];
-    rz += x[3 * i + 2];
-  }
-  const double inv_n = nv ? 1.0 / static_cast<double>(nv) : 0.0;
-  rx *= inv_n;
-  ry *= inv_n;
-  rz *= inv_n;
+  const double rx = ref.x(), ry = ref.y(), rz = ref.z();
   const int* f = F.data();
   double* g = GV.data();
   double six = 0;
-  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+  for (Eigen::Index t = begin; t < end; ++t) {
     const int a = f[3 * t], b = f[3 * t + 1], c = f[3 * t + 2];
     const double ax = x[3 * a] - rx, ay = x[3 * a + 1] - ry, az = x[3 * a + 2] - rz;
     const double bx = x[3 * b] - rx, by = x[3 * b + 1] - ry, bz = x[3 * b + 2] - rz;
@@ -152,12 +117,80 @@ double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV) {
     six += (ay * bz - az * by) * cx + (az * bx - ax * bz) * cy + (ax * by - ay * bx) * cz;
     // ∇V contribution (1/6)(b − a) × (c − a), the same for all three corners
     const double ux = bx - ax, uy = by - ay, uz = bz - az, vx = cx - ax, vy = cy - ay, vz = cz - az;
-    const double nx = (uy * vz - uz * vy) / 6.0, ny = (uz * vx - ux * vz) / 6.0, nz = (ux * vy - uy * vx) / 6.0;
+    constexpr double kSixth = 1.0 / 6.0;  // a product, not three divisions per face
+    const double nx = (uy * vz - uz * vy) * kSixth, ny = (uz * vx - ux * vz) * kSixth, nz = (ux * vy - uy * vx) * kSixth;
     g[3 * a] += nx; g[3 * a + 1] += ny; g[3 * a + 2] += nz;
     g[3 * b] += nx; g[3 * b + 1] += ny; g[3 * b + 2] += nz;
     g[3 * c] += nx; g[3 * c + 1] += ny; g[3 * c + 2] += nz;
   }
-  return six / 6.0;
+  return six;
+}
+
+
+double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV) {
+  GV.setZero(X.rows(), 3);
+  const Eigen::Vector3d ref = X.rows() ? Eigen::Vector3d(X.colwise().mean().transpose()) : Eigen::Vector3d::Zero();
+  return volume_gradient_range(F, X, ref, 0, F.rows(), GV) / 6.0;
+}
+
+void merge_survey(EdgeSurvey& into, const EdgeSurvey& later) {
+  into.spring_energy += later.spring_energy;
+  if (later.max_stretch > into.max_stretch) {
+    into.max_stretch = later.max_stretch;
+    into.max_stretch_edge = later.max_stretch_edge;
+  }
+  if (later.max_jump > into.max_jump) {
+    into.max_jump = later.max_jump;
+    into.max_jump_edge = later.max_jump_edge;
+  }
+}
+
+EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                 double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                 Eigen::Index end, const double* before, double* lengths, Vertices& out) {
+  const int* ed = E.data();
+  const double* x = X.data();
+  const double* v = Vel.data();
+  const double* r = rest.data();
+  const double* kk = k.data();
+  double* f = out.data();
+  double energy = 0, best = 0, jump_best = 0;
+  Eigen::Index best_e = -1, jump_e = -1;
+  for (Eigen::Index e = begin; e < end; ++e) {
+    const int i = ed[2 * e], j = ed[2 * e + 1];
+    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+    const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double inv = 1.0 / L;
+    const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+    // stretching rate (v_j − v_i)·ê; damping opposes it
+    const double rate = (v[3 * j] - v[3 * i]) * ux + (v[3 * j + 1] - v[3 * i + 1]) * uy + (v[3 * j + 2] - v[3 * i + 2]) * uz;
+    const double d = L - r[e];
+    const double s = kk[e] * d + c * rate;
+    f[3 * i] += s * ux;
+    f[3 * i + 1] += s * uy;
+    f[3 * i + 2] += s * uz;
+    f[3 * j] -= s * ux;
+    f[3 * j + 1] -= s * uy;
+    f[3 * j + 2] -= s * uz;
+    energy += 0.5 * kk[e] * d * d;
+    // L / L0 > best without a division per edge (L0 > 0); divide only at a new maximum
+    if (L > best * r[e]) {
+      best = L / r[e];
+      best_e = e;
+    }
+    if (before && std::abs(L - before[e]) > jump_best * r[e]) {
+      jump_best = std::abs(L - before[e]) / r[e];
+      jump_e = e;
+    }
+    lengths[e] = L;
+  }
+  EdgeSurvey s;
+  s.spring_energy = energy;
+  s.max_stretch = best;
+  s.max_stretch_edge = static_cast<int>(best_e);
+  s.max_jump = jump_best;
+  s.max_jump_edge = static_cast<int>(jump_e);
+  return s;
 }
 
 EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <thread>
+#include <utility>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
@@ -103,9 +105,18 @@ Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
   if (opt_.inflow > 0 && gas_.law == Gas::Law::Adiabatic)
     throw InvalidInput("an inflow needs an isothermal gas (the adiabatic law holds for a fixed amount)");
   if (!(gas_.moles > 0)) throw InvalidInput("the envelope holds no gas (moles must be positive)");
+  if (opt_.threads < 0) throw InvalidInput("threads must be 0 (automatic) or a positive count, got " + std::to_string(opt_.threads));
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads_ = opt_.threads > 0 ? opt_.threads : (env_.rest.num_edges() >= 20000 ? hardware : 1);
+  threads_ = std::min(threads_, kChunks);
   X_ = env_.rest.V();
   X_.rowwise() += (position - vertex_centroid(X_)).transpose();
   Vel_ = Vertices::Zero(X_.rows(), 3);
+  for (int c = 0; c < kChunks; ++c) {
+    chunk_force_[c].setZero(X_.rows(), 3);
+    chunk_grad_[c].setZero(X_.rows(), 3);
+  }
+  chunks_dirty_ = false;
   drag_ = make_sphere_area();
 }
 
@@ -151,77 +162,266 @@ void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, Vertice
 void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, double V, Vertices& out) {
   // Gravity on envelope and gas, buoyancy, drag, air damping: everything but springs, gas
   // pressure and edge damping, each spread over the vertices by mass.
-  const Eigen::Vector3d c = mass_centroid(X);
-  const AirState air = envr_.ambient.at(c.z());
-  const double gas_mass = popped() ? 0.0 : gas_.mass();
-  const double total_mass = env_.total_mass + gas_mass;
-  Eigen::Vector3d whole = total_mass * envr_.gravity;
-  if (envr_.buoyancy && !popped()) whole -= air.density * V * envr_.gravity;  // Archimedes
-  const Eigen::Vector3d v = Vel.transpose() * env_.weight;
-  const Eigen::Vector3d u = v - envr_.wind;
-  if (envr_.drag_coefficient > 0 && u.squaredNorm() > 0 && drag_) {
-    last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized(), V);
-    whole += drag_force(envr_.drag_coefficient, air.density, u, last_drag_area_);
-  }
+  const Eigen::Vector3d whole = whole_force(X, mass_centroid(X), Vel.transpose() * env_.weight, V);
   for (Eigen::Index i = 0; i < X.rows(); ++i) out.row(i) += env_.weight(i) * whole.transpose();
   if (opt_.air_damping > 0) {
+    const double gas_mass = popped() ? 0.0 : gas_.mass();
     for (Eigen::Index i = 0; i < X.rows(); ++i)
       out.row(i) -= opt_.air_damping * (env_.mass(i) + gas_mass * env_.weight(i)) * Vel.row(i);
   }
 }
 
-void Simulation::forces(const Vertices& X, const Vertices& Vel, Vertices& out) {
-  // The same forces as −∇U (potential.hpp) + edge damping + explicit_forces, in two passes:
-  // springs and damping over the edges, volume and its gradient over the faces.
-  out.setZero(X.rows(), 3);
-  spring_damping_forces(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, opt_.edge_damping, X, Vel, out);
-  // check() left the volume and its gradient of the current state; recompute only for others.
-  const bool cached = &X == &X_ && volume_state_ == steps_state_;
-  const double V = cached ? volume_ : volume_and_gradient(env_.rest.F(), X, grad_volume_);
-  if (!popped()) {
-    const double gauge = gas_.pressure(V) - envr_.ambient.at(mass_centroid(X).z()).pressure;
-    out += gauge * grad_volume_;
+Eigen::Vector3d Simulation::whole_force(const Vertices& X, const Eigen::Vector3d& centroid,
+                                        const Eigen::Vector3d& velocity, double V) {
+  // F = (M + m_gas) g − ρ_air V g + ½ ρ_air C_d A⊥ |u| (−u), u = v − wind: on the whole balloon.
+  const AirState air = envr_.ambient.at(centroid.z());
+  const double gas_mass = popped() ? 0.0 : gas_.mass();
+  Eigen::Vector3d whole = (env_.total_mass + gas_mass) * envr_.gravity;
+  if (envr_.buoyancy && !popped()) whole -= air.density * V * envr_.gravity;  // Archimedes
+  const Eigen::Vector3d u = velocity - envr_.wind;
+  if (envr_.drag_coefficient > 0 && u.squaredNorm() > 0 && drag_) {
+    last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized(), V);
+    whole += drag_force(envr_.drag_coefficient, air.density, u, last_drag_area_);
   }
-  explicit_forces(X, Vel, V, out);
+  return whole;
+}
+
+namespace {
+/// The c-th of `chunks` equal ranges of [0, n).
+std::pair<Eigen::Index, Eigen::Index> chunk_range(Eigen::Index n, int c, int chunks) {
+  return {n * c / chunks, n * (c + 1) / chunks};
+}
+}  // namespace
+
+void Simulation::fused_evaluate(const double* before, double* lengths) {
+  // One pass over the edges (springs, damping, survey) and one over the faces (volume, ∇V) at
+  // (X_, Vel_), each half into its own buffer, the halves on separate threads when threads_ = 2.
+  const Edges& E = env_.rest.edges();
+  const Faces& F = env_.rest.F();
+  const Eigen::Index ne = E.rows(), nf = F.rows();
+  const bool zero = chunks_dirty_;
+  EdgeSurvey surveys[kChunks];
+  double six[kChunks];
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (int c = 0; c < kChunks; ++c) {
+    if (zero) {
+      chunk_force_[c].setZero();
+      chunk_grad_[c].setZero();
+    }
+    const auto [e0, e1] = chunk_range(ne, c, kChunks);
+    surveys[c] = spring_damping_survey(E, env_.rest.rest_lengths(), env_.stiffness, opt_.edge_damping, X_, Vel_, e0, e1,
+                                       before, lengths, chunk_force_[c]);
+    const auto [f0, f1] = chunk_range(nf, c, kChunks);
+    six[c] = volume_gradient_range(F, X_, fused_ref_, f0, f1, chunk_grad_[c]);
+  }
+  survey_ = surveys[0];
+  double total = six[0];
+  for (int c = 1; c < kChunks; ++c) {
+    merge_survey(survey_, surveys[c]);
+    total += six[c];
+  }
+  fused_volume_ = total / 6.0;
+  chunks_dirty_ = true;
+  fused_state_ = steps_state_;
+}
+
+void Simulation::fused_prime() {
+  fused_ref_ = X_.colwise().mean().transpose();
+  fused_centroid_ = mass_centroid(X_);
+  fused_velocity_ = Vel_.transpose() * env_.weight;
+  lengths_prev_.resize(env_.rest.num_edges());
+  fused_evaluate(nullptr, lengths_prev_.data());  // the lengths before this substep are these
+}
+
+namespace {
+/// Per-chunk sums of a vertex pass: a finiteness probe, kinetic energy, momentum, mass,
+/// mass-weighted position and velocity, and the plain position sum (the vertex centroid).
+struct VertexSums {
+  double probe = 0, mv2 = 0, mass = 0;
+  Eigen::Vector3d mv = Eigen::Vector3d::Zero(), wx = Eigen::Vector3d::Zero(), wv = Eigen::Vector3d::Zero(),
+                  x = Eigen::Vector3d::Zero();
+  void add(const VertexSums& o) {
+    probe += o.probe;
+    mv2 += o.mv2;
+    mass += o.mass;
+    mv += o.mv;
+    wx += o.wx;
+    wv += o.wv;
+    x += o.x;
+  }
+};
+}  // namespace
+
+void Simulation::fused_substep(double h) {
+  static_assert(kChunks == 2, "the vertex passes read two chunk buffers");
+  const Integrator method = opt_.integrator;
+  const bool verlet = method == Integrator::VelocityVerlet;
+  if (verlet ? !have_acceleration_ : fused_state_ != steps_state_) fused_prime();
+  const Eigen::Index n = X_.rows();
+  X_prev_.resize(n, 3);
+  V_prev_.resize(n, 3);
+  const double* w = env_.weight.data();
+  const double* im = inv_mass_.data();
+  const double* m = vertex_mass_.data();
+  const double c_air = opt_.air_damping;
+  double* f0 = chunk_force_[0].data();
+  double* f1 = chunk_force_[1].data();
+  double* g0 = chunk_grad_[0].data();
+  double* g1 = chunk_grad_[1].data();
+  VertexSums sums[kChunks];
+  // The new state is written into the spare buffers, which are then swapped with X_ and Vel_:
+  // the old state stays in X_prev_, V_prev_ for the rollback, and nothing is copied.
+  const double* x = X_.data();
+  const double* v = Vel_.data();
+  double* xn = X_prev_.data();
+  double* vn = V_prev_.data();
+
+  // The forces of the fused evaluation (chunk buffers, zeroed as they are read) on vertex i:
+  // F_i = F_springs + gauge ∇V_i + w_i F_whole; its acceleration F_i / m_i − c_air v_i.
+  Eigen::Vector3d whole = Eigen::Vector3d::Zero();
+  double gauge = 0;
+  auto load = [&] {
+    whole = whole_force(X_, fused_centroid_, fused_velocity_, fused_volume_);
+    gauge = popped() ? 0.0 : gas_.pressure(fused_volume_) - envr_.ambient.at(fused_centroid_.z()).pressure;
+    chunks_dirty_ = false;
+  };
+  auto acceleration = [&](Eigen::Index i, int k, const double* vel) {
+    const Eigen::Index q = 3 * i + k;
+    const double f = f0[q] + f1[q] + gauge * (g0[q] + g1[q]) + w[i] * whole(k);
+    f0[q] = f1[q] = g0[q] = g1[q] = 0.0;
+    return im[i] * f - c_air * vel[q];
+  };
+
+  if (!verlet) {
+    // Explicit Euler: x += h v, v += h a.  Symplectic Euler: v += h a, x += h v (the new v).
+    load();
+    const bool symplectic = method == Integrator::SymplecticEuler;
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+    for (int c = 0; c < kChunks; ++c) {
+      const auto [i0, i1] = chunk_range(n, c, kChunks);
+      VertexSums s;
+      for (Eigen::Index i = i0; i < i1; ++i) {
+        double v2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Index q = 3 * i + k;
+          const double a = acceleration(i, k, v);
+          double vq, xq;
+          if (symplectic) {
+            vq = v[q] + h * a;
+            xq = x[q] + h * vq;
+          } else {
+            xq = x[q] + h * v[q];
+            vq = v[q] + h * a;
+          }
+          xn[q] = xq;
+          vn[q] = vq;
+          s.probe += xq + vq;
+          v2 += vq * vq;
+          s.mv(k) += m[i] * vq;
+          s.wx(k) += w[i] * xq;
+          s.wv(k) += w[i] * vq;
+          s.x(k) += xq;
+        }
+        s.mv2 += m[i] * v2;
+        s.mass += m[i];
+      }
+      sums[c] = s;
+    }
+  } else {
+    // Velocity Verlet: v += h/2 a; x += h v; a = a(x, v); v += h/2 a.
+    if (!have_acceleration_) {
+      load();
+      A_.resize(n, 3);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) A_(i, k) = acceleration(i, k, v);
+    }
+    const double* a = A_.data();
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+    for (int c = 0; c < kChunks; ++c) {
+      const auto [i0, i1] = chunk_range(n, c, kChunks);
+      VertexSums s;
+      for (Eigen::Index i = i0; i < i1; ++i)
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Index q = 3 * i + k;
+          vn[q] = v[q] + 0.5 * h * a[q];
+          xn[q] = x[q] + h * vn[q];
+          s.wx(k) += w[i] * xn[q];
+          s.wv(k) += w[i] * vn[q];
+          s.x(k) += xn[q];
+        }
+      sums[c] = s;
+    }
+  }
+  X_.swap(X_prev_);
+  Vel_.swap(V_prev_);
+  VertexSums total = sums[0];
+  for (int c = 1; c < kChunks; ++c) total.add(sums[c]);
+  ++steps_state_;  // X_ moved
+  fused_ref_ = total.x / static_cast<double>(n);
+  fused_centroid_ = total.wx;
+  fused_velocity_ = total.wv;
+  lengths_.resize(env_.rest.num_edges());
+  fused_evaluate(lengths_prev_.size() == lengths_.size() ? lengths_prev_.data() : nullptr, lengths_.data());
+  if (verlet) {
+    load();  // at the new positions and the half-step velocity
+    double* acc = A_.data();
+    double* vel = Vel_.data();
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+    for (int c = 0; c < kChunks; ++c) {
+      const auto [i0, i1] = chunk_range(n, c, kChunks);
+      const double* xx = X_.data();
+      VertexSums s;
+      for (Eigen::Index i = i0; i < i1; ++i) {
+        double v2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Index q = 3 * i + k;
+          acc[q] = acceleration(i, k, vel);
+          vel[q] += 0.5 * h * acc[q];
+          s.probe += xx[q] + vel[q];
+          v2 += vel[q] * vel[q];
+          s.mv(k) += m[i] * vel[q];
+        }
+        s.mv2 += m[i] * v2;
+        s.mass += m[i];
+      }
+      sums[c] = s;
+    }
+    have_acceleration_ = true;
+    VertexSums after = sums[0];
+    for (int c = 1; c < kChunks; ++c) after.add(sums[c]);
+    total.probe = after.probe;
+    total.mv2 = after.mv2;
+    total.mv = after.mv;
+    total.mass = after.mass;
+    fused_velocity_ = Vel_.transpose() * env_.weight;
+    fused_state_ = -1;  // the chunk forces were consumed; the next prime recomputes them
+  }
+  fused_finite_ = std::isfinite(total.probe);
+  fused_internal_ = std::max(0.0, 0.5 * (total.mv2 - total.mv.squaredNorm() / total.mass));
 }
 
 void Simulation::substep(double h) {
   const Eigen::Index n = X_.rows();
   const double gas_mass = popped() ? 0.0 : gas_.mass();
-  inv_mass_.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) inv_mass_(i) = 1.0 / (env_.mass(i) + gas_mass * env_.weight(i));
-  Vertices& Fo = force_buffer_;
-  switch (opt_.integrator) {
-    case Integrator::ExplicitEuler:
-      forces(X_, Vel_, Fo);
-      X_ += h * Vel_;
-      Vel_ += h * (inv_mass_.asDiagonal() * Fo);
-      break;
-    case Integrator::SymplecticEuler:
-      forces(X_, Vel_, Fo);
-      Vel_ += h * (inv_mass_.asDiagonal() * Fo);
-      X_ += h * Vel_;
-      break;
-    case Integrator::VelocityVerlet:
-      if (!have_acceleration_) {
-        forces(X_, Vel_, Fo);
-        A_ = inv_mass_.asDiagonal() * Fo;
-      }
-      Vel_ += 0.5 * h * A_;
-      X_ += h * Vel_;
-      ++steps_state_;        // X_ moved: the cached volume is stale
-      forces(X_, Vel_, Fo);  // velocity-dependent forces use the half-step velocity
-      A_ = inv_mass_.asDiagonal() * Fo;
-      Vel_ += 0.5 * h * A_;
-      have_acceleration_ = true;
-      break;
-    case Integrator::ImplicitEuler:
-      implicit_step(h);
-      break;
+  if (gas_mass != inv_mass_gas_ || inv_mass_.size() != n) {
+    inv_mass_.resize(n);
+    vertex_mass_.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      vertex_mass_(i) = env_.mass(i) + gas_mass * env_.weight(i);
+      inv_mass_(i) = 1.0 / vertex_mass_(i);
+    }
+    inv_mass_gas_ = gas_mass;
   }
-  ++steps_state_;  // X_ moved: the cached volume is stale
+  const bool fused = opt_.integrator != Integrator::ImplicitEuler;
+  if (fused) fused_substep(h);
+  else {
+    implicit_step(h);
+    ++steps_state_;  // X_ moved
+  }
   if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   time_ += h;
+  if (fused) check_state(h, fused_finite_, fused_volume_, fused_internal_);
+  else check(h);
 }
 
 void Simulation::implicit_step(double h) {
@@ -258,18 +458,23 @@ void Simulation::implicit_step(double h) {
 
 void Simulation::step() {
   const double h = opt_.dt / opt_.substeps;
+  const bool fused = opt_.integrator != Integrator::ImplicitEuler;
   for (int s = 0; s < opt_.substeps; ++s) {
-    X_prev_ = X_;
-    V_prev_ = Vel_;
+    if (fused) {
+      std::swap(lengths_, lengths_prev_);  // the fused pass saves X and V itself
+    } else {
+      X_prev_ = X_;
+      V_prev_ = Vel_;
+      lengths_prev_ = lengths_;
+    }
     const double t0 = time_, n0 = gas_.moles;
-    lengths_prev_ = lengths_;
     try {
       substep(h);
-      check(h);
     } catch (const SolverDiverged&) {
       X_ = X_prev_;  // leave the last good state in place: no NaN reaches an output
       Vel_ = V_prev_;
       ++steps_state_;
+      have_acceleration_ = false;
       time_ = t0;
       gas_.moles = n0;
       lengths_ = lengths_prev_;
@@ -298,19 +503,9 @@ void Simulation::step() {
 
 void Simulation::check(double h) {
   if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, "a coordinate or velocity became non-finite");
+  // The implicit integrator's check (the explicit ones get these sums from their fused passes).
   survey_ = survey_edges(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, lengths_);
-  // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
-  // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must
-  // not be mistaken for a pop. (Fast physical motion, such as the recoil after a pop, is left
-  // alone below the limit and with the unconditionally stable implicit Euler.)
-  if (opt_.integrator != Integrator::ImplicitEuler && survey_.max_jump > 0.1 && h > stability_limit())
-    diverge(h, "edge " + std::to_string(survey_.max_jump_edge) + " changed length by " + num(survey_.max_jump) +
-                   " of its rest length in one substep (more than 0.1), with the step beyond "
-                   "the stability limit");
-  const double V = volume_and_gradient(env_.rest.F(), X_, grad_volume_);
-  volume_ = V;
-  volume_state_ = ++steps_state_;  // valid until X_ changes again
-  if (!(V > 0)) diverge(h, "the enclosed volume inverted (" + num(V) + " m^3)");
+  const double V = enclosed_volume(X_, env_.rest.F());
   // Kinetic energy of the motion relative to the centroid. Numerical instability shows as this
   // energy multiplying step after step (by (hω)² per step beyond the limit), or growing past any
   // physical budget: the most the gas ever held (max p V = n R T for an isothermal gas) plus
@@ -325,7 +520,20 @@ void Simulation::check(double h) {
     mv += mi * Vel_.row(i).transpose();
     m_total += mi;
   }
-  const double internal = std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total));
+  check_state(h, true, V, std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total)));
+}
+
+void Simulation::check_state(double h, bool finite, double V, double internal) {
+  if (!finite) diverge(h, "a coordinate or velocity became non-finite");
+  // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
+  // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must
+  // not be mistaken for a pop. (Fast physical motion, such as the recoil after a pop, is left
+  // alone below the limit and with the unconditionally stable implicit Euler.)
+  if (opt_.integrator != Integrator::ImplicitEuler && survey_.max_jump > 0.1 && h > stability_limit())
+    diverge(h, "edge " + std::to_string(survey_.max_jump_edge) + " changed length by " + num(survey_.max_jump) +
+                   " of its rest length in one substep (more than 0.1), with the step beyond "
+                   "the stability limit");
+  if (!(V > 0)) diverge(h, "the enclosed volume inverted (" + num(V) + " m^3)");
   if (!popped()) budget_ = std::max(budget_, gas_.pressure(V) * V);
   if (budget_ == 0.0) budget_ = survey_.spring_energy + 1e-9;
   const bool multiplying = internal > 2.0 * last_internal_ && internal > 1e-6 * budget_;

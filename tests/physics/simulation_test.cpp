@@ -312,3 +312,54 @@ TEST_CASE("Memory stays bounded over a long run: no growth per step", "[physics]
   CHECK(before > 0);
   CHECK(after - before < 512 * 1024);  // a leak of even 100 bytes per step would show
 }
+
+TEST_CASE("The explicit integrators' fused passes apply -grad U, and one or two threads give the same run", "[physics][dynamics][threads]") {
+  const EnvelopeModel env = balloon_model(3, 300.0);
+  const Gas gas = fill(env, 2.0);
+  const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+  Vertices X0 = 1.02 * eq.X;  // off equilibrium, so every vertex feels a net force
+  SECTION("first step from rest: m (v1 - v0) / h = -grad U from the potential's own gradient") {
+    Vertices G = Vertices::Zero(X0.rows(), 3);
+    Potential(env, &gas, kAmbient).gradient(X0, G);
+    for (Integrator method : {Integrator::ExplicitEuler, Integrator::SymplecticEuler}) {
+      SimulationOptions o;
+      o.integrator = method;
+      o.dt = 1e-7;
+      o.edge_damping = 0.01;  // no effect from rest
+      Simulation sim(env, gas, isolated(), o);
+      sim.set_state(X0, Vertices::Zero(X0.rows(), 3));
+      sim.step();
+      const double gas_mass = gas.mass();
+      double worst = 0;
+      for (Eigen::Index i = 0; i < X0.rows(); ++i) {
+        const double m = env.mass(i) + gas_mass * env.weight(i);
+        const Eigen::RowVector3d f = m * sim.velocities().row(i) / o.dt;
+        worst = std::max(worst, (f + G.row(i)).norm() / G.row(i).norm());
+      }
+      INFO(integrator_name(method) << ": worst relative force difference " << worst);
+      CHECK(worst < 1e-9);
+    }
+  }
+  SECTION("two threads reproduce one thread bit for bit, with gravity, drag, wind and damping") {
+    for (Integrator method : {Integrator::ExplicitEuler, Integrator::SymplecticEuler, Integrator::VelocityVerlet}) {
+      Environment e;
+      e.wind = Eigen::Vector3d(2.0, 0.5, 0.0);
+      Vertices out[2];
+      for (int threads : {1, 2}) {
+        SimulationOptions o;
+        o.integrator = method;
+        o.dt = 2e-6;
+        o.edge_damping = 0.0005;
+        o.air_damping = 0.1;
+        o.threads = threads;
+        Simulation sim(env, gas, e, o);
+        sim.set_state(X0, Vertices::Zero(X0.rows(), 3));
+        for (int s = 0; s < 300; ++s) sim.step();
+        out[threads - 1] = sim.positions();
+      }
+      INFO(integrator_name(method));
+      CHECK((out[0] - out[1]).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((out[0] - X0).cwiseAbs().maxCoeff() > 0.0);  // it moved
+    }
+  }
+}

@@ -41,11 +41,6 @@ void volume_hessian_times(const Faces& F, const Vertices& X, const Vertices& P, 
 void edge_damping_forces(const Edges& E, double c, const Vertices& X, const Vertices& Vel,
                          Vertices& out);
 
-/// Spring plus edge-damping forces in one pass over the edges (the solver's hot loop): accumulates
-/// k (L − L0) ê − c ((v_i − v_j)·ê) ê on i and the opposite on j into `out`.
-void spring_damping_forces(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
-                           double c, const Vertices& X, const Vertices& Vel, Vertices& out);
-
 /// Enclosed volume (relative to the vertex centroid) and its gradient ∇V (overwritten, #V by 3)
 /// in one pass over the faces.
 double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV);
@@ -62,6 +57,25 @@ struct EdgeSurvey {
 };
 EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                         const Vertices& X, Eigen::VectorXd& lengths);
+
+/// Combines the survey of one range of edges into that of the ranges before it: sums the energy,
+/// keeps the larger maxima (the earlier edge on a tie, as one pass over both ranges would).
+void merge_survey(EdgeSurvey& into, const EdgeSurvey& later);
+
+/// The explicit integrators' hot loop, over the edges [begin, end) only (so ranges can run on
+/// separate threads into separate `out` buffers): accumulates spring plus edge-damping forces
+/// k (L − L0) ê + c ((v_j − v_i)·ê) ê on i and the opposite on j into `out` (#V by 3), writes
+/// L_e to lengths[e], and surveys the range, with jumps against before[e] when `before` is not
+/// null. Precondition: `lengths` (and `before`) hold #E doubles.
+EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                 double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                 Eigen::Index end, const double* before, double* lengths, Vertices& out);
+
+/// Six times the volume enclosed by the faces [begin, end) relative to the point `ref` (a point
+/// near the mesh, such as its vertex centroid, keeps the digits), Σ (a − r) × (b − r) · (c − r),
+/// and their volume gradient (1/6)(b − a) × (c − a) accumulated into GV (#V by 3).
+double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
+                             Eigen::Index begin, Eigen::Index end, Vertices& GV);
 
 /// Per vertex, the sum of the magnitudes |k_e (L − L0)| of its springs' forces (#V): the scale of
 /// the forces acting on it, which their net sum (zero at equilibrium) is measured against.

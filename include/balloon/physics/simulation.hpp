@@ -62,6 +62,10 @@ struct SimulationOptions {
   double inflow = 0.0;           ///< gas added, mol/s (isothermal gas only)
   /// Newton tolerance of the implicit step, relative to the largest force on a vertex.
   double implicit_tolerance = 1e-9;
+  /// Threads for the explicit integrators' passes over edges, faces and vertices: 0 picks all
+  /// hardware threads (at most 2) for meshes of 20000 edges or more, one thread below. The work
+  /// is split into the same two halves whatever the count, so results do not depend on it.
+  int threads = 0;
 };
 
 /// The pop: when, where, how stretched.
@@ -134,9 +138,14 @@ class Simulation {
 
  private:
   void substep(double h);
-  void forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // all forces, N
+  void fused_substep(double h);                     // explicit, symplectic, Verlet
+  void fused_evaluate(const double* before, double* lengths);  // edge + face passes at X_, Vel_
+  void fused_prime();                               // vertex sums + evaluation at the current state
+  void check_state(double h, bool finite, double V, double internal);
   void explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // non-potential
   void explicit_forces(const Vertices& X, const Vertices& Vel, double volume, Vertices& out);
+  Eigen::Vector3d whole_force(const Vertices& X, const Eigen::Vector3d& centroid, const Eigen::Vector3d& velocity,
+                              double volume);  // gravity, buoyancy, drag on the whole balloon, N
   void implicit_step(double h);
   void check(double h);
   [[noreturn]] void diverge(double h, const std::string& why);
@@ -150,7 +159,7 @@ class Simulation {
   SimulationOptions opt_;
   Vertices X_, Vel_, A_;    // positions, velocities, cached acceleration (Verlet)
   bool have_acceleration_ = false;
-  Eigen::VectorXd inv_mass_;  // 1 / (m_i + gas share)
+  Eigen::VectorXd inv_mass_, vertex_mass_;  // 1 / (m_i + gas share), and m_i + gas share
   double time_ = 0;
   long steps_ = 0;
   std::optional<PopEvent> pop_;
@@ -158,12 +167,24 @@ class Simulation {
   double last_drag_area_ = 0;
   int newton_iterations_ = 0, cg_iterations_ = 0;
   double budget_ = 0, last_internal_ = 0;  // divergence detection (check)
-  Vertices X_prev_, V_prev_, force_buffer_, grad_volume_;  // per-step buffers, allocated once
+  Vertices X_prev_, V_prev_;  // the state before the substep (rollback), allocated once
   Eigen::VectorXd lengths_, lengths_prev_;                 // edge lengths at the last check (and before)
   EdgeSurvey survey_;
-  double volume_ = 0;             // volume of X_ when volume_state_ == steps_state_ (grad in grad_volume_)
-  long volume_state_ = -1, steps_state_ = 0;
+  long steps_state_ = 0;          // counts changes of X_ (keys the fused evaluation)
   int growth_run_ = 0;
+  // The explicit integrators' fused passes, in kChunks halves of edges, faces and vertices.
+  static constexpr int kChunks = 2;
+  int threads_ = 1;
+  Vertices chunk_force_[kChunks], chunk_grad_[kChunks];  // per half: springs + damping, ∇V
+  bool chunks_dirty_ = true;      // the chunk buffers hold data not consumed by a vertex pass
+  long fused_state_ = -1;         // steps_state_ the fused evaluation below belongs to
+  double fused_volume_ = 0;
+  Eigen::Vector3d fused_ref_ = Eigen::Vector3d::Zero();       // vertex centroid of X_
+  Eigen::Vector3d fused_centroid_ = Eigen::Vector3d::Zero();  // mass centroid of X_
+  Eigen::Vector3d fused_velocity_ = Eigen::Vector3d::Zero();  // mass-weighted mean velocity
+  double inv_mass_gas_ = -1;      // the gas mass inv_mass_ was computed for
+  bool fused_finite_ = true;      // the last fused substep's state is finite
+  double fused_internal_ = 0;     // its kinetic energy relative to the centroid, J
 };
 
 }  // namespace balloon
