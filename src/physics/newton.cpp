@@ -16,16 +16,29 @@ void remove_mean(Vertices& P) { P.rowwise() -= P.colwise().mean(); }
 
 /// Preconditioned CG on H p = −g; returns the number of iterations.
 int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int max_iter,
-               bool remove_translation) {
-  const Eigen::Index n = G.size();
-  Eigen::VectorXd diag = f.hessian_diagonal();
-  const double floor = 1e-12 * std::max(diag.cwiseAbs().maxCoeff(), 1e-300);
-  Eigen::VectorXd inv = diag.unaryExpr([floor](double d) { return 1.0 / std::max(d, floor); });
+               bool remove_translation, NewtonWorkspace& w) {
+  const bool own = f.has_preconditioner();
+  Eigen::VectorXd& inv = w.inv_diag;
+  if (!own) {
+    const Eigen::VectorXd diag = f.hessian_diagonal();
+    const double floor = 1e-12 * std::max(diag.cwiseAbs().maxCoeff(), 1e-300);
+    inv = diag.unaryExpr([floor](double d) { return 1.0 / std::max(d, floor); });
+  }
+  auto precondition = [&](Vertices& r, Vertices& z) {
+    if (own) f.precondition(r, z);
+    else flat(z) = inv.cwiseProduct(flat(r));
+  };
 
   p.setZero(G.rows(), 3);
-  Vertices r = -G, z(G.rows(), 3), d(G.rows(), 3), Hd(G.rows(), 3);
+  Vertices& r = w.r;
+  Vertices& z = w.z;
+  Vertices& d = w.d;
+  Vertices& Hd = w.Hd;
+  r = -G;
+  z.resize(G.rows(), 3);
+  Hd.resize(G.rows(), 3);
   if (remove_translation) remove_mean(r);
-  flat(z) = inv.cwiseProduct(flat(r));
+  precondition(r, z);
   d = z;
   double rz = flat(r).dot(flat(z));
   const double r0 = flat(r).norm();
@@ -45,21 +58,25 @@ int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int
       ++it;
       break;
     }
-    flat(z) = inv.cwiseProduct(flat(r));
+    precondition(r, z);
     const double rz_new = flat(r).dot(flat(z));
     flat(d) = flat(z) + (rz_new / rz) * flat(d);
     rz = rz_new;
   }
-  (void)n;
   if (remove_translation) remove_mean(p);
   return it;
 }
 
 }  // namespace
 
-NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o) {
+NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, NewtonWorkspace* workspace) {
   NewtonResult res;
-  Vertices G, Gt, Xt, p;
+  NewtonWorkspace local;
+  NewtonWorkspace& w = workspace ? *workspace : local;
+  Vertices& G = w.G;
+  Vertices& Gt = w.Gt;
+  Vertices& Xt = w.Xt;
+  Vertices& p = w.p;
   double fx = f.gradient(X, G);
   const double g0 = std::max(max_row_norm(G), 1e-300);
   for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
@@ -71,7 +88,7 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o) 
     }
     f.linearize(X);
     const double eta = std::min(0.5, std::sqrt(gn / g0));
-    res.cg_iterations += solve_step(f, G, p, eta, o.max_cg_iterations, o.remove_translation);
+    res.cg_iterations += solve_step(f, G, p, eta, o.max_cg_iterations, o.remove_translation, w);
     double slope = flat(G).dot(flat(p));
     if (!(slope < 0)) {  // not a descent direction: fall back to steepest descent
       p = -G;
@@ -84,7 +101,8 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o) 
     double alpha = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < 40; ++ls) {
-      Xt = X + alpha * p;
+      Xt.resize(X.rows(), 3);
+      Xt.noalias() = X + alpha * p;
       const double ft = f.gradient(Xt, Gt);
       const bool finite = std::isfinite(ft) && all_finite(Gt);
       const bool armijo = ft <= fx + 1e-4 * alpha * slope;

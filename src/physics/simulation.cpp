@@ -27,69 +27,180 @@ std::string num(double x) {
 ///   E(x) = 1/(2h²) (x − x̃)ᵀ M (x − x̃) + U(x) + 1/(2h) (x − x_n)ᵀ D (x − x_n),
 /// with x̃ = x_n + h v_n + h² M⁻¹ f_ext (gravity, buoyancy, drag, air damping, explicit) and D the
 /// edge damping at x_n. Its stationarity condition is backward Euler: M (v − v_n) = h f(x, v).
-struct ImplicitObjective : Objective {
-  Potential& U;
-  const Vertices& x_tilde;
-  const Vertices& x_n;
-  const Eigen::VectorXd& mass;  // per vertex
-  double h;
-  double c_edge;
-  const Edges& E;
+/// Kept by the Simulation between steps, so its buffers are allocated once; every product is one
+/// pass over the edges (springs and damping together, from directions cached at linearize), one
+/// over the faces and two over the vertices; the preconditioner is block Jacobi (3×3 per vertex).
+class ImplicitObjective final : public Objective {
+ public:
+  /// Sets up the step from x_n (#V by 3), x̃, the vertex masses m_i and h.
+  void begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n, const Vertices& x_tilde,
+                  const Eigen::VectorXd& mass, double h, double c_edge) {
+    env_ = &env;
+    gas_ = gas;
+    p_amb_ = p_ambient;
+    xn_ = &x_n;
+    xt_ = &x_tilde;
+    h_ = h;
+    c_h_ = c_edge / h;
+    mh2_ = mass / (h * h);
+    const Edges& E = env.rest.edges();
+    un_.resize(E.rows(), 3);
+    if (c_edge > 0)
+      for (Eigen::Index e = 0; e < E.rows(); ++e) un_.row(e) = (x_n.row(E(e, 1)) - x_n.row(E(e, 0))).normalized();
+    ref_ = x_n.colwise().mean().transpose();
+  }
 
-  ImplicitObjective(Potential& u, const Vertices& xt, const Vertices& xn, const Eigen::VectorXd& m,
-                    double step, double c, const Edges& edges)
-      : U(u), x_tilde(xt), x_n(xn), mass(m), h(step), c_edge(c), E(edges) {}
+  double value(const Vertices& X) override { return gradient(X, scratch_); }
 
-  /// D P for the edge damping at x_n: per edge c ê êᵀ (P_i − P_j) on i, opposite on j.
-  void damping_times(const Vertices& P, Vertices& out) const {
-    if (c_edge == 0.0) return;
+  double gradient(const Vertices& X, Vertices& G) override {
+    const Edges& E = env_->rest.edges();
+    const Eigen::VectorXd& rest = env_->rest.rest_lengths();
+    const Eigen::VectorXd& k = env_->stiffness;
+    const Vertices& xn = *xn_;
+    G.setZero(X.rows(), 3);
+    double energy = 0;
     for (Eigen::Index e = 0; e < E.rows(); ++e) {
       const int i = E(e, 0), j = E(e, 1);
-      const Eigen::RowVector3d u = (x_n.row(j) - x_n.row(i)).normalized();
-      const Eigen::RowVector3d f = c_edge * u.dot(P.row(i) - P.row(j)) * u;
-      out.row(i) += f;
-      out.row(j) -= f;
+      const Eigen::RowVector3d d = X.row(j) - X.row(i);
+      const double L = d.norm();
+      const double s = L - rest(e);
+      energy += 0.5 * k(e) * s * s;
+      Eigen::RowVector3d g = (k(e) * s / L) * d;  // ∂U/∂x_j = k (L − L0) ê
+      if (c_h_ > 0) {
+        // damping: ∂/∂x_j of (c / 2h) (ê_n·(Δx_j − Δx_i))², Δx = x − x_n
+        const double q = un_.row(e).dot((X.row(j) - xn.row(j)) - (X.row(i) - xn.row(i)));
+        energy += 0.5 * c_h_ * q * q;
+        g += (c_h_ * q) * un_.row(e);
+      }
+      G.row(j) += g;
+      G.row(i) -= g;
+    }
+    if (gas_) {
+      grad_volume_.setZero(X.rows(), 3);
+      const double V = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_volume_) / 6.0;
+      energy += gas_->energy(V) + p_amb_ * V;
+      G -= (gas_->pressure(V) - p_amb_) * grad_volume_;  // ∂U/∂x = −(p − p_amb) ∇V
+    }
+    const Vertices& xt = *xt_;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      const Eigen::RowVector3d d = X.row(i) - xt.row(i);
+      energy += 0.5 * mh2_(i) * d.squaredNorm();
+      G.row(i) += mh2_(i) * d;
+    }
+    return energy;
+  }
+
+  void linearize(const Vertices& X) override {
+    const Edges& E = env_->rest.edges();
+    const Eigen::VectorXd& rest = env_->rest.rest_lengths();
+    const Eigen::VectorXd& k = env_->stiffness;
+    const Eigen::Index n = X.rows();
+    Xl_ = X;
+    u_.resize(E.rows(), 3);
+    lateral_.resize(E.rows());
+    blocks_.setZero(n, 9);
+    double* blk = blocks_.data();
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const int i = E(e, 0), j = E(e, 1);
+      const Eigen::RowVector3d d = X.row(j) - X.row(i);
+      const double L = d.norm();
+      const Eigen::RowVector3d u = d / L;
+      u_.row(e) = u;
+      lateral_(e) = k(e) * (1.0 - rest(e) / L);
+      // preconditioner block: k ê êᵀ + max(k (1 − L0/L), 0) (I − ê êᵀ) + (c/h) ê_n ê_nᵀ
+      const double lat = std::max(lateral_(e), 0.0), along = k(e) - lat;
+      double B[9];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) B[3 * r + c] = along * u(r) * u(c) + (r == c ? lat : 0.0);
+      if (c_h_ > 0)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) B[3 * r + c] += c_h_ * un_(e, r) * un_(e, c);
+      for (int q = 0; q < 9; ++q) {
+        blk[9 * i + q] += B[q];
+        blk[9 * j + q] += B[q];
+      }
+    }
+    if (gas_) {
+      grad_lin_.setZero(n, 3);
+      const double V = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_lin_) / 6.0;
+      gauge_ = gas_->pressure(V) - p_amb_;
+      dp_dv_ = gas_->dpressure_dvolume(V);
+    }
+    inverse_blocks_.resize(n, 9);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Eigen::Matrix3d B = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(blocks_.row(i).data());
+      B.diagonal().array() += mh2_(i);
+      if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));  // dp/dV < 0: adds
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()) = B.inverse();
     }
   }
 
-  double value(const Vertices& X) override {
-    const Vertices d = X - x_tilde;
-    double inertia = 0;
-    for (Eigen::Index i = 0; i < X.rows(); ++i) inertia += mass(i) * d.row(i).squaredNorm();
-    Vertices dx = X - x_n, Ddx = Vertices::Zero(X.rows(), 3);
-    damping_times(dx, Ddx);
-    return inertia / (2 * h * h) + U.energy(X) + (dx.array() * Ddx.array()).sum() / (2 * h);
-  }
-  double gradient(const Vertices& X, Vertices& G) override {
-    double val = U.gradient(X, G);
-    const Vertices d = X - x_tilde;
-    double inertia = 0;
-    for (Eigen::Index i = 0; i < X.rows(); ++i) {
-      G.row(i) += (mass(i) / (h * h)) * d.row(i);
-      inertia += mass(i) * d.row(i).squaredNorm();
-    }
-    Vertices dx = X - x_n, Ddx = Vertices::Zero(X.rows(), 3);
-    damping_times(dx, Ddx);
-    G += Ddx / h;
-    return val + inertia / (2 * h * h) + (dx.array() * Ddx.array()).sum() / (2 * h);
-  }
-  void linearize(const Vertices& X) override { U.linearize(X); }
   void hessian_times(const Vertices& P, Vertices& out) override {
-    U.hessian_times(P, out);
-    for (Eigen::Index i = 0; i < P.rows(); ++i) out.row(i) += (mass(i) / (h * h)) * P.row(i);
-    Vertices DP = Vertices::Zero(P.rows(), 3);
-    damping_times(P, DP);
-    out += DP / h;
+    const Edges& E = env_->rest.edges();
+    const Eigen::VectorXd& k = env_->stiffness;
+    out.setZero(P.rows(), 3);
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const int i = E(e, 0), j = E(e, 1);
+      const Eigen::RowVector3d dp = P.row(j) - P.row(i);
+      const Eigen::RowVector3d u = u_.row(e);
+      const double along = u.dot(dp);
+      // H_e dp = k (ê·dp) ê + k (1 − L0/L)(dp − (ê·dp) ê) + (c/h)(ê_n·dp) ê_n
+      Eigen::RowVector3d hv = (k(e) - lateral_(e)) * along * u + lateral_(e) * dp;
+      if (c_h_ > 0) hv += (c_h_ * un_.row(e).dot(dp)) * un_.row(e);
+      out.row(j) += hv;
+      out.row(i) -= hv;
+    }
+    double gp = 0;
+    if (gas_) {
+      // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V.
+      volume_hessian_times(env_->rest.F(), Xl_, P, -gauge_, out);
+      gp = (grad_lin_.array() * P.array()).sum();
+    }
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      out.row(i) += mh2_(i) * P.row(i);
+      if (gas_) out.row(i) -= (dp_dv_ * gp) * grad_lin_.row(i);
+    }
   }
-  Eigen::VectorXd hessian_diagonal() override {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * mass.size());
-    U.add_hessian_diagonal(d);
-    for (Eigen::Index i = 0; i < mass.size(); ++i)
-      for (int k = 0; k < 3; ++k) d(3 * i + k) += mass(i) / (h * h);
+
+  Eigen::VectorXd hessian_diagonal() override {  // not used: precondition() is block Jacobi
+    Eigen::VectorXd d(3 * inverse_blocks_.rows());
+    for (Eigen::Index i = 0; i < inverse_blocks_.rows(); ++i)
+      for (int k = 0; k < 3; ++k) d(3 * i + k) = blocks_(i, 4 * k) + mh2_(i);
     return d;
   }
+  bool has_preconditioner() const override { return true; }
+  void precondition(const Vertices& r, Vertices& z) override {
+    z.resize(r.rows(), 3);
+    for (Eigen::Index i = 0; i < r.rows(); ++i)
+      z.row(i) = r.row(i) * Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()).transpose();
+  }
+
+ private:
+  const EnvelopeModel* env_ = nullptr;
+  const Gas* gas_ = nullptr;
+  double p_amb_ = 0, h_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0;
+  const Vertices* xn_ = nullptr;
+  const Vertices* xt_ = nullptr;
+  Eigen::VectorXd mh2_, lateral_;
+  Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
+  Vertices un_, u_, Xl_, grad_volume_, grad_lin_, scratch_;
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
 };
 
+}  // namespace
+
+/// What the implicit step keeps between steps: the objective's caches and Newton's buffers.
+struct Simulation::ImplicitWorkspace {
+  ImplicitObjective objective;
+  NewtonWorkspace newton;
+  Vertices x_n, x_tilde, X, fext;
+  double scale = 0;      // force_scale() at the last refresh
+  long scale_step = -1;  // the step it was computed at
+  bool scale_popped = false;
+  double floor = -1;     // k L0 of the stiffest spring
+};
+
+namespace {
 }  // namespace
 
 Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
@@ -425,35 +536,44 @@ void Simulation::substep(double h) {
 }
 
 void Simulation::implicit_step(double h) {
+  if (!implicit_) implicit_ = std::make_unique<ImplicitWorkspace>();
+  ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
-  const double gas_mass = popped() ? 0.0 : gas_.mass();
-  Eigen::VectorXd mass(n);
-  for (Eigen::Index i = 0; i < n; ++i) mass(i) = env_.mass(i) + gas_mass * env_.weight(i);
-  Vertices fext = Vertices::Zero(n, 3);
-  explicit_forces(X_, Vel_, fext);
-  Vertices x_tilde = X_ + h * Vel_ + (h * h) * (mass.cwiseInverse().asDiagonal() * fext);
-  Potential U(env_, popped() ? nullptr : &gas_, ambient_pressure());
-  const Vertices x_n = X_;
-  ImplicitObjective f(U, x_tilde, x_n, mass, h, opt_.edge_damping, env_.rest.edges());
+  const Eigen::VectorXd& mass = vertex_mass_;
+  w.fext.setZero(n, 3);
+  explicit_forces(X_, Vel_, w.fext);
+  w.x_tilde.resize(n, 3);
+  w.x_tilde.noalias() = X_ + h * Vel_ + (h * h) * (inv_mass_.asDiagonal() * w.fext);
+  w.x_n = X_;
+  w.objective.begin_step(env_, popped() ? nullptr : &gas_, ambient_pressure(), w.x_n, w.x_tilde, mass, h, opt_.edge_damping);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
-  double scale = force_scale(X_);
-  // Floor for an unloaded envelope at rest: k L0 of the stiffest spring (the force of a 100%
-  // strain), so the tolerance is a strain of implicit_tolerance.
-  for (Eigen::Index e = 0; e < env_.stiffness.size(); ++e)
-    scale = std::max(scale, env_.stiffness(e) * env_.rest.rest_lengths()(e));
+  // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.
+  if (w.scale_step < 0 || steps_ - w.scale_step >= 16 || w.scale_popped != popped()) {
+    w.scale = force_scale(X_);
+    w.scale_step = steps_;
+    w.scale_popped = popped();
+  }
+  if (w.floor < 0) {
+    // Floor for an unloaded envelope at rest: k L0 of the stiffest spring (the force of a 100%
+    // strain), so the tolerance is a strain of implicit_tolerance.
+    w.floor = (env_.stiffness.array() * env_.rest.rest_lengths().array()).maxCoeff();
+  }
+  double scale = std::max(w.scale, w.floor);
+  double largest2 = 0;  // the largest |f_ext|² or |m v / h|² on a vertex
   for (Eigen::Index i = 0; i < n; ++i)
-    scale = std::max({scale, fext.row(i).norm(), mass(i) * Vel_.row(i).norm() / h});
+    largest2 = std::max({largest2, w.fext.row(i).squaredNorm(), mass(i) * mass(i) * Vel_.row(i).squaredNorm() / (h * h)});
+  scale = std::max(scale, std::sqrt(largest2));
   NewtonOptions no;
   no.gradient_tolerance = opt_.implicit_tolerance * std::max(scale, 1e-300);
   no.max_iterations = 50;
-  Vertices X = x_tilde;  // the explicit prediction is a good start
-  const NewtonResult r = minimize_newton(f, X, no);
+  w.X = w.x_tilde;  // the explicit prediction is a good start
+  const NewtonResult r = minimize_newton(w.objective, w.X, no, &w.newton);
   newton_iterations_ += r.iterations;
   cg_iterations_ += r.cg_iterations;
   if (!r.converged) diverge(h, "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) + " N after " + std::to_string(r.iterations) + " iterations)");
-  Vel_ = (X - x_n) / h;
-  X_ = std::move(X);
+  Vel_.noalias() = (w.X - w.x_n) / h;
+  X_.swap(w.X);
 }
 
 void Simulation::step() {

@@ -23,6 +23,19 @@ struct Objective {
   virtual void hessian_times(const Vertices& P, Vertices& out) = 0;
   /// Diagonal of H (3#V, row-major order of X) for the Jacobi preconditioner.
   virtual Eigen::VectorXd hessian_diagonal() = 0;
+  /// True when precondition() applies a preconditioner of its own (then hessian_diagonal() is
+  /// not called).
+  virtual bool has_preconditioner() const { return false; }
+  /// z = P⁻¹ r with P symmetric positive definite, an approximation of H at the linearisation
+  /// point (#V by 3 each).
+  virtual void precondition(const Vertices& r, Vertices& z) { z = r; }
+};
+
+/// Buffers of minimize_newton, kept between calls so that repeated solves (one per implicit
+/// step) do not allocate.
+struct NewtonWorkspace {
+  Vertices G, Gt, Xt, p, r, z, d, Hd;
+  Eigen::VectorXd inv_diag;
 };
 
 struct NewtonOptions {
@@ -45,6 +58,8 @@ struct NewtonResult {
 /// Jacobi-preconditioned CG to a relative residual min(0.5, sqrt(|G|/|G0|)) (stopping early at
 /// negative curvature), then backtracks from α = 1 (Armijo, or a smaller gradient where the
 /// change in f is below rounding). Never throws for lack of convergence: the result says.
-NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& options);
+/// `workspace`, when given, holds the buffers between calls.
+NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& options,
+                             NewtonWorkspace* workspace = nullptr);
 
 }  // namespace balloon

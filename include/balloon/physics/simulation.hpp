@@ -153,6 +153,8 @@ class Simulation {
   double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex
   Eigen::Vector3d mass_centroid(const Vertices& X) const;
 
+  struct ImplicitWorkspace;
+  std::unique_ptr<ImplicitWorkspace> implicit_;  // the implicit step's caches and buffers
   EnvelopeModel env_;
   Gas gas_;
   Environment envr_;
