@@ -80,6 +80,7 @@ add_library(balloon_io STATIC
   src/io/scene.cpp
   src/io/scene_mesh.cpp
   src/io/runner.cpp
+  src/io/model_selection.cpp
   src/io/render.cpp
 )
 target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -30,11 +30,17 @@ struct SimulateArgs {
   bool quiet = false;
   bool print_scene = false;
   bool render = false;
+  double tolerance = -1;
 };
 
 int run_simulate(const SimulateArgs& args) {
   Scene scene = args.scene.empty() ? default_scene() : load_scene(args.scene);
   if (args.render) scene.render = true;
+  if (args.tolerance >= 0) {
+    if (!(args.tolerance < 1))
+      throw InvalidInput("--tolerance must be a relative error below 1 (e.g. 0.01 for 1%), or 0 for off; got " + std::to_string(args.tolerance));
+    scene.tolerance = args.tolerance;
+  }
   if (args.print_scene) {
     std::cout << scene_to_json(scene) << "\n";
     return kOk;
@@ -73,6 +79,10 @@ void add_simulate_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress bar and no report");
   cmd->add_flag("--render", args->render, "Also draw every frame as a PNG, coloured by strain");
+  cmd->add_option("--tolerance", args->tolerance,
+                  "Relative accuracy to meet (e.g. 0.01): choose mesh level, drag area, integrator and dt for it (0: off; "
+                  "overrides solver.tolerance)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--print-scene", args->print_scene, "Print the scene with every default filled in, and exit");
   cmd->callback([args, &run] { run = [args] { return run_simulate(*args); }; });
 }

@@ -85,8 +85,27 @@ std::string summary_json(const RunSummary& s) {
                 {"speed", d.velocity.norm()},
                 {"max_strain", d.max_strain}};
   j["frames"] = s.frames;
+  if (s.model) {
+    const ModelChoice& m = *s.model;
+    nlohmann::json alts = nlohmann::json::array();
+    for (const ModelAlternative& a : m.alternatives)
+      alts.push_back({{"integrator", a.integrator},
+                      {"dt", a.dt},
+                      {"predicted_wall_time", a.predicted_wall_time},
+                      {"predicted_time_error", a.predicted_time_error},
+                      {"chosen", a.chosen}});
+    j["model"] = {{"tolerance", m.tolerance},
+                  {"mesh", {{"level", m.level}, {"predicted_error", m.predicted_mesh_error}, {"reason", m.mesh_reason}}},
+                  {"drag", {{"method", m.drag_area}, {"accuracy", m.drag_accuracy}, {"reason", m.drag_reason}}},
+                  {"time", {{"integrator", integrator_name(m.integrator)}, {"dt", m.dt}, {"predicted_error", m.predicted_time_error},
+                            {"reason", m.time_reason}}},
+                  {"alternatives", alts},
+                  {"selection_seconds", m.selection_seconds}};
+  }
   return j.dump(2) + "\n";
 }
+
+}  // namespace
 
 Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
   Gas gas = scene.gas;
@@ -110,24 +129,12 @@ Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
   return gas;
 }
 
-}  // namespace
-
-RunSummary run_scene(const Scene& scene, const RunOptions& options) {
-  namespace fs = std::filesystem;
-  const auto t_start = std::chrono::steady_clock::now();
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec || !fs::is_directory(options.out_dir))
-    throw IoError(options.out_dir + ": cannot create the output directory (" + ec.message() + ")");
-
-  TriMesh mesh = scene_mesh(scene);
-  EnvelopeModel env = make_envelope(std::move(mesh), scene.envelope_mass, scene.material);
-  const Gas gas = scene_gas(scene, env);
-  const Faces F = env.rest.F();
-  const Vertices X0 = env.rest.V();
+Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, const Gas& gas, std::string* drag_reason) {
+  const Faces& F = env.rest.F();
+  const Vertices& X0 = env.rest.V();
   const Eigen::Index nv = env.rest.num_vertices();
   Simulation sim(env, gas, scene.environment, scene.solver, scene.position);
-  std::string drag_reason;
+  std::string reason;
   {
     constexpr double kDeg = 3.14159265358979323846 / 180.0;
     const SilhouetteOptions so = SilhouetteCaster::options_for_accuracy(scene.drag_accuracy);
@@ -158,12 +165,39 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
         method = "silhouette";
         std::snprintf(why, sizeof why, "auto: the face projection overcounts this concave envelope by up to %.1f%% at rest", 100 * worst);
       }
-      drag_reason = why;
+      reason = why;
     }
     if (method == "projection") sim.set_drag_area(make_projection_area());
     else if (method == "silhouette") sim.set_drag_area(silhouette());
   }
 
+  if (drag_reason) *drag_reason = reason;
+  return sim;
+}
+
+RunSummary run_scene(const Scene& asked, const RunOptions& options) {
+  namespace fs = std::filesystem;
+  const auto t_start = std::chrono::steady_clock::now();
+  std::optional<ModelChoice> model;
+  Scene chosen_scene;
+  if (asked.tolerance > 0) {
+    ModelChoice choice;
+    chosen_scene = choose_model(asked, asked.tolerance, &choice);
+    model = choice;
+  }
+  const Scene& scene = model ? chosen_scene : asked;
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir))
+    throw IoError(options.out_dir + ": cannot create the output directory (" + ec.message() + ")");
+
+  TriMesh mesh = scene_mesh(scene);
+  EnvelopeModel env = make_envelope(std::move(mesh), scene.envelope_mass, scene.material);
+  const Gas gas = scene_gas(scene, env);
+  const Faces F = env.rest.F();
+  const Eigen::Index nv = env.rest.num_vertices();
+  std::string drag_reason;
+  Simulation sim = make_scene_simulation(scene, env, gas, &drag_reason);
   RunSummary s;
   s.scene = scene.name;
   s.mesh = scene.mesh;
@@ -176,6 +210,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   s.drag_area = sim.drag_method();
   s.drag_reason = drag_reason;
   s.out_dir = options.out_dir;
+  s.model = model;
 
   AtomicWriter series_file((fs::path(options.out_dir) / "timeseries.csv").string());
   series_file.write(csv_header());
@@ -280,6 +315,7 @@ std::string format_report(const RunSummary& s) {
   std::snprintf(line, sizeof line, "drag area  %s, computed %ld times for %ld requests%s%s\n", s.drag_area.c_str(),
                 s.drag_evaluations, s.drag_requests, s.drag_reason.empty() ? "" : "; ", s.drag_reason.c_str());
   o << line;
+  if (s.model) o << format_choice(*s.model);
   if (s.status == "popped") {
     std::snprintf(line, sizeof line, "result     POPPED at t = %.4f s: edge %d stretched to %.3f x its rest length (strain %.3f) at (%.3f, %.3f, %.3f) m\n",
                   s.pop->time, s.pop->edge, s.pop->stretch, s.pop->strain, s.pop->position.x(), s.pop->position.y(), s.pop->position.z());

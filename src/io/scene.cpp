@@ -297,6 +297,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.solver.dt = so.positive("dt", s.solver.dt, "s");
     s.solver.substeps = so.integer("substeps", s.solver.substeps, 1);
     s.duration = so.positive("duration", s.duration, "s");
+    s.tolerance = so.non_negative("tolerance", s.tolerance, "(relative; 0 = off)");
+    if (s.tolerance >= 1.0) so.fail("tolerance", "must be below 1 (it is a relative error, e.g. 0.01 for 1%), got " + num(s.tolerance));
     const std::string after = so.choice("after_pop", s.stop_at_pop ? "stop" : "continue", {"stop", "continue"});
     s.stop_at_pop = after == "stop";
     so.finish();
@@ -378,6 +380,7 @@ std::string scene_to_json(const Scene& s) {
                  {"dt", s.solver.dt},
                  {"substeps", s.solver.substeps},
                  {"duration", s.duration},
+                 {"tolerance", s.tolerance},
                  {"after_pop", s.stop_at_pop ? "stop" : "continue"}};
   j["output"] = {{"frame_every", s.frame_every},
                  {"frame_format", format_name(s.frame_format)},

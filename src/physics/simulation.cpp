@@ -524,12 +524,15 @@ void Simulation::substep(double h) {
     inv_mass_gas_ = gas_mass;
   }
   const bool fused = opt_.integrator != Integrator::ImplicitEuler;
-  if (fused) fused_substep(h);
-  else {
+  if (fused) {
+    fused_substep(h);
+    if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
+  } else {
+    // Backward Euler takes the gas at the end of the step too: the inflow goes in first.
+    if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
     implicit_step(h);
     ++steps_state_;  // X_ moved
   }
-  if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   time_ += h;
   if (fused) check_state(h, fused_finite_, fused_volume_, fused_internal_);
   else check(h);

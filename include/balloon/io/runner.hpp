@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "balloon/io/model_selection.hpp"
 #include "balloon/io/scene.hpp"
 #include "balloon/physics/simulation.hpp"
 
@@ -48,9 +49,21 @@ struct RunSummary {
   Diagnostics final_state;
   long frames = 0;
   std::string out_dir;
+  std::optional<ModelChoice> model;  ///< set when the scene asked for a tolerance
 };
 
-/// Runs the scene to its duration (or its pop, or a divergence), writing under options.out_dir:
+/// The gas of a scene for its envelope: the fill (overpressure at the rest volume, or moles),
+/// anchored for the adiabatic law. Throws InvalidInput for a fill below vacuum.
+Gas scene_gas(const Scene& scene, const EnvelopeModel& env);
+
+/// The scene's simulation, with its drag-area method (for "auto": the projection where it agrees
+/// with the silhouette at rest, else the silhouette; the reason goes to *drag_reason).
+Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, const Gas& gas,
+                                 std::string* drag_reason = nullptr);
+
+/// Runs the scene to its duration (or its pop, or a divergence), writing under options.out_dir.
+/// With scene.tolerance > 0, the model is chosen first (choose_model) and the summary says how.
+/// Outputs:
 /// summary.json, timeseries.csv (t, volume, area, pressure, gauge, moles, max strain, centroid,
 /// velocity, drag area, energy), and mesh frames every scene.frame_every steps (PLY with
 /// per-vertex strain, or OBJ). Every file is written whole (temporary + rename); a divergence

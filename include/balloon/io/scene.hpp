@@ -42,6 +42,9 @@ struct Scene {
   // solver
   SimulationOptions solver;
   double duration = 5.0;              ///< simulated time, s
+  /// Relative accuracy asked of the run (0: off). When set, the mesh level of an icosphere, the
+  /// drag-area method, the integrator and dt are chosen to meet it (model_selection.hpp).
+  double tolerance = 0.0;
   bool stop_at_pop = true;            ///< false: the deflated envelope falls on until `duration`
 
   // output

@@ -1,0 +1,78 @@
+#pragma once
+/// \file model_selection.hpp
+/// Choosing no more model than a scene needs: from a relative tolerance, the icosphere level,
+/// the drag-area method, the integrator and its dt, with the reasons and the predicted cost of
+/// the alternatives.
+///
+/// The tolerance is split in three equal shares, one per error source, each from its own model:
+///  - mesh: an icosphere of level L misses the sphere's volume by e(L) = 0.55 · 4^−L (fitted to
+///    `balloon check icosphere:L` for L = 3..6: 8.6e−3, 2.2e−3, 5.4e−4, 1.4e−4); the coarsest L
+///    in 2..6 with e(L) ≤ tol/3. An imported mesh is kept as it is (balloon does not remesh), and
+///    the choice says so;
+///  - drag area: the equal-volume sphere where it is within tol/3 of the silhouette at rest along
+///    the axes and a diagonal, else the face projection where that is (a convex envelope), else
+///    the silhouette cast for an accuracy of tol/3;
+///  - time: implicit Euler is first order, so its error is C·dt. C is measured on the scene
+///    itself: a pilot runs the scene (at icosphere level 2 for an icosphere: the study shows the
+///    trajectory error of implicit Euler does not depend on the level; the imported mesh itself
+///    otherwise, over at most 0.5 s) at dt0 and dt0/2, and the difference of their volume, gauge
+///    pressure and centroid series is C·dt0/2 (Richardson). dt = (tol/3) / C, at most dt0 (dt0
+///    starts at 8 ms and halves until the pilot runs). Symplectic Euler at half its stability
+///    limit is the alternative, piloted the same way (a slack envelope can wrinkle and pop under
+///    it); the cheaper of the two by predicted wall time is chosen, from per-step costs timed at
+///    the chosen mesh.
+/// The errors are measured on V(t), the gauge pressure p(t) − p_amb and the centroid x(t),
+/// relative to max V, max |gauge| and max(radius, distance travelled), over the time both runs
+/// are intact (the pop time itself is set by the largest edge strain, which depends on the mesh).
+
+#include <string>
+#include <vector>
+
+#include "balloon/io/scene.hpp"
+
+namespace balloon {
+
+struct ModelAlternative {
+  std::string integrator;
+  double dt = 0;                    ///< s
+  double predicted_wall_time = 0;   ///< s, for the whole scene
+  double predicted_time_error = 0;  ///< relative
+  bool chosen = false;
+};
+
+struct ModelChoice {
+  double tolerance = 0;
+  int level = -1;                   ///< icosphere level chosen; −1 for an imported mesh (kept)
+  double predicted_mesh_error = 0;  ///< relative, from the e(L) model (0 when not modelled)
+  std::string mesh_reason;
+  std::string drag_area;            ///< sphere | projection | silhouette
+  double drag_accuracy = 0;         ///< asked of the silhouette
+  std::string drag_reason;
+  Integrator integrator = Integrator::ImplicitEuler;
+  double dt = 0;
+  double predicted_time_error = 0;  ///< relative
+  std::string time_reason;
+  std::vector<ModelAlternative> alternatives;
+  double selection_seconds = 0;     ///< wall time spent choosing (pilots and timings)
+};
+
+/// Relative difference of two runs' series: max over the times both hold (before either pops)
+/// of |ΔV| / max V, |Δgauge| / max |gauge| and |Δx| / max(radius, distance travelled).
+struct SeriesSample {
+  double time = 0, volume = 0, gauge = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+double series_difference(const std::vector<SeriesSample>& a, const std::vector<SeriesSample>& reference, double radius);
+
+/// Runs `scene` (through make_scene_simulation) and samples it every `every` seconds until its
+/// duration or its pop. Throws SolverDiverged as the simulation does.
+std::vector<SeriesSample> sample_run(const Scene& scene, double every);
+
+/// The scene with its model chosen for `tolerance` (0 < tolerance < 1), and the choice. Throws
+/// InvalidInput for a tolerance outside (0, 1), and whatever the scene's mesh import throws.
+Scene choose_model(const Scene& scene, double tolerance, ModelChoice* choice = nullptr);
+
+/// The choice as a few lines for the terminal report.
+std::string format_choice(const ModelChoice& choice);
+
+}  // namespace balloon

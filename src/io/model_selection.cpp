@@ -1,0 +1,257 @@
+#include "balloon/io/model_selection.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/measures.hpp"
+#include "balloon/geometry/silhouette.hpp"
+#include "balloon/io/runner.hpp"
+#include "balloon/physics/drag.hpp"
+
+namespace balloon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+/// Relative volume error of an icosphere of level L against its sphere: 0.55 · 4^−L.
+double mesh_error(int level) { return 0.55 * std::pow(4.0, -level); }
+
+/// Median wall time of one step of `scene` (a few steps after a short warm-up), s.
+double time_per_step(const Scene& scene, int steps) {
+  const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
+  Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
+  sim.step();
+  std::vector<double> t;
+  for (int s = 0; s < steps && !sim.popped(); ++s) {
+    const auto t0 = Clock::now();
+    sim.step();
+    t.push_back(seconds_since(t0));
+  }
+  if (t.empty()) return 0;
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+double stability_limit_of(const Scene& scene) {
+  const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
+  return Simulation(env, scene_gas(scene, env), scene.environment, scene.solver, scene.position).stability_limit();
+}
+
+}  // namespace
+
+double series_difference(const std::vector<SeriesSample>& a, const std::vector<SeriesSample>& ref, double radius) {
+  const size_t n = std::min(a.size(), ref.size());
+  if (n == 0) return 0;
+  double vmax = 0, gmax = 0, travel = radius;
+  for (size_t k = 0; k < n; ++k) {
+    vmax = std::max(vmax, std::abs(ref[k].volume));
+    gmax = std::max(gmax, std::abs(ref[k].gauge));
+    travel = std::max(travel, (ref[k].centroid - ref[0].centroid).norm());
+  }
+  double worst = 0;
+  for (size_t k = 0; k < n; ++k) {
+    worst = std::max(worst, std::abs(a[k].volume - ref[k].volume) / vmax);
+    if (gmax > 0) worst = std::max(worst, std::abs(a[k].gauge - ref[k].gauge) / gmax);
+    worst = std::max(worst, (a[k].centroid - ref[k].centroid).norm() / travel);
+  }
+  return worst;
+}
+
+std::vector<SeriesSample> sample_run(const Scene& scene, double every) {
+  const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
+  Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
+  std::vector<SeriesSample> out;
+  auto sample = [&] {
+    const Diagnostics d = sim.diagnostics();
+    out.push_back({d.time, d.volume, d.gauge, d.centroid});
+  };
+  sample();
+  const long samples = static_cast<long>(std::floor(scene.duration / every + 1e-9));
+  for (long k = 1; k <= samples; ++k) {
+    const double t = static_cast<double>(k) * every;
+    while (sim.time() < t - 1e-9 * every && !sim.popped()) sim.step();
+    if (sim.popped()) break;
+    sample();
+  }
+  return out;
+}
+
+Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
+  if (!(tol > 0 && tol < 1))
+    throw InvalidInput("the tolerance must lie between 0 and 1 (a relative error, e.g. 0.01 for 1%), got " + fmt("%g", tol));
+  const auto t0 = Clock::now();
+  ModelChoice c;
+  c.tolerance = tol;
+  const double share = tol / 3.0;
+  Scene s = scene;
+  s.tolerance = 0;  // the chosen scene is a plain scene
+  s.frame_every = 0;
+  s.render = false;
+
+  // 1. The mesh.
+  const int given = icosphere_spec_level(scene.mesh);
+  if (given >= 0) {
+    int level = 2;
+    while (level < kMaxIcosphereLevel && level < 6 && mesh_error(level) > share) ++level;
+    c.level = level;
+    c.predicted_mesh_error = mesh_error(level);
+    c.mesh_reason = "icosphere level " + std::to_string(level) + ": its volume error 0.55 * 4^-L = " +
+                    fmt("%.2g", mesh_error(level)) + (mesh_error(level) <= share ? " is within" : " is the finest offered, above") +
+                    " the mesh's share tol/3 = " + fmt("%.2g", share);
+    if (level > 2) c.mesh_reason += fmt(" (level %.0f: %.2g)", level - 1, mesh_error(level - 1));
+    s.mesh = "icosphere:" + std::to_string(level);
+  } else {
+    c.mesh_reason = "imported mesh kept as it is (balloon does not remesh); its discretisation is not counted in the tolerance";
+  }
+  const EnvelopeModel env = make_envelope(scene_mesh(s), s.envelope_mass, s.material);
+
+  // 2. The drag area, by the rest shape: sphere, else projection, else silhouette.
+  {
+    const Faces& F = env.rest.F();
+    const Vertices& X0 = env.rest.V();
+    SilhouetteCaster caster(F, env.rest.num_vertices());
+    caster.update(X0);
+    const double sphere = equal_volume_sphere_area(enclosed_volume(X0, F));
+    double sphere_worst = 0, projection_worst = 0;
+    const Eigen::Vector3d dirs[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
+                                    Eigen::Vector3d(1, 1, 1).normalized()};
+    const SilhouetteOptions fine = SilhouetteCaster::options_for_accuracy(std::min(1e-3, share / 4));
+    for (const Eigen::Vector3d& d : dirs) {
+      const double a = caster.area(d, fine).area;
+      sphere_worst = std::max(sphere_worst, std::abs(sphere / a - 1.0));
+      projection_worst = std::max(projection_worst, std::abs(face_projection_area(X0, F, d) / a - 1.0));
+    }
+    c.drag_accuracy = share;
+    if (sphere_worst <= share) {
+      c.drag_area = "sphere";
+      c.drag_reason = fmt("sphere: the equal-volume sphere is within %.2g of the silhouette at rest (share %.2g)", sphere_worst, share);
+    } else if (projection_worst <= share) {
+      c.drag_area = "projection";
+      c.drag_reason = fmt("projection: the sphere misses by %.2g, the face projection agrees with the silhouette to %.2g (convex)",
+                          sphere_worst, projection_worst);
+    } else {
+      c.drag_area = "silhouette";
+      c.drag_reason = fmt("silhouette at accuracy %.2g: the sphere misses by %.2g and the face projection by %.2g (concave)", share,
+                          sphere_worst, projection_worst);
+    }
+    s.drag_area = c.drag_area;
+    s.drag_accuracy = share;
+  }
+
+  // 3. Time: implicit Euler's C from a pilot pair, against symplectic Euler at half its limit.
+  Scene pilot = s;
+  if (given >= 0) pilot.mesh = "icosphere:2";
+  else pilot.duration = std::min(s.duration, 0.5);
+  pilot.solver.integrator = Integrator::ImplicitEuler;
+  pilot.solver.substeps = 1;
+  pilot.solver.implicit_tolerance = 1e-8;
+  // dt0 from 8 ms down until the pilot pair runs (Newton may not converge on a buckling
+  // envelope at large steps); the chosen dt never exceeds a dt0 the pilot ran at.
+  double dt0 = std::min(8e-3, pilot.duration / 50);
+  std::vector<SeriesSample> coarse, half;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      pilot.solver.dt = dt0;
+      coarse = sample_run(pilot, dt0);
+      pilot.solver.dt = dt0 / 2;
+      half = sample_run(pilot, dt0);
+      break;
+    } catch (const SolverDiverged&) {
+      if (attempt >= 6) throw;
+      dt0 /= 2;
+    }
+  }
+  const double radius = std::cbrt(3.0 * env.rest_volume / (4.0 * 3.14159265358979323846));
+  const double error0 = 2.0 * series_difference(coarse, half, radius);  // first order: e(dt0) = 2 |q(dt0) − q(dt0/2)|
+  const double C = std::max(error0 / dt0, 1e-12);
+  double dt_implicit = std::clamp(share / C, 1e-5, dt0);
+  dt_implicit = std::min(dt_implicit, s.duration / 20);
+
+  Scene implicit_scene = s;
+  implicit_scene.solver.integrator = Integrator::ImplicitEuler;
+  implicit_scene.solver.dt = dt_implicit;
+  implicit_scene.solver.substeps = 1;
+  implicit_scene.solver.implicit_tolerance = std::clamp(share * 1e-3, 1e-9, 1e-6);
+  const double implicit_cost = time_per_step(implicit_scene, 5) * (s.duration / dt_implicit);
+
+  // Symplectic Euler at half the stability limit: piloted too (a slack envelope under sudden
+  // load wrinkles and pops under explicit integrators), against the finer implicit pilot.
+  auto symplectic = [](Scene sc) {
+    sc.solver.integrator = Integrator::SymplecticEuler;
+    sc.solver.substeps = 1;
+    sc.solver.dt = 1.0;  // placeholder while the limit is estimated
+    sc.solver.dt = 0.5 * stability_limit_of(sc);
+    return sc;
+  };
+  const Scene explicit_scene = symplectic(s);
+  std::string explicit_problem;
+  {
+    const Scene sp = symplectic(pilot);
+    std::vector<SeriesSample> run;
+    try {
+      run = sample_run(sp, dt0);
+    } catch (const SolverDiverged&) {
+      explicit_problem = "diverged in the pilot";
+    }
+    if (explicit_problem.empty() && run.size() < half.size())
+      explicit_problem = fmt("popped in the pilot at t = %.3g s, where implicit Euler did not", run.empty() ? 0.0 : run.back().time);
+    else if (explicit_problem.empty()) {
+      const double e = series_difference(run, half, radius);
+      if (e > share + error0 / 2) explicit_problem = fmt("differed from the implicit pilot by %.2g in the pilot", e);
+    }
+  }
+  const double explicit_cost = explicit_problem.empty() ? time_per_step(explicit_scene, 20) * (s.duration / explicit_scene.solver.dt) : 0.0;
+
+  ModelAlternative imp{integrator_name(Integrator::ImplicitEuler), dt_implicit, implicit_cost, C * dt_implicit, false};
+  ModelAlternative sym{integrator_name(Integrator::SymplecticEuler), explicit_scene.solver.dt, explicit_cost, 0.0, false};
+  const bool pick_implicit = !explicit_problem.empty() || implicit_cost <= explicit_cost;
+  (pick_implicit ? imp : sym).chosen = true;
+  c.alternatives = {imp, sym};
+  const Scene& chosen = pick_implicit ? implicit_scene : explicit_scene;
+  c.integrator = chosen.solver.integrator;
+  c.dt = chosen.solver.dt;
+  c.predicted_time_error = pick_implicit ? C * dt_implicit : 0.0;
+  c.time_reason = fmt("implicit Euler error C dt with C = %.3g /s (pilot at dt %.3g and %.3g)", C, dt0, dt0 / 2) +
+                  fmt(": dt %.3g for the share %.2g", dt_implicit, share) +
+                  (dt_implicit >= dt0 * (1 - 1e-12) ? " (capped at the pilot's dt)" : "") +
+                  (explicit_problem.empty()
+                       ? fmt("; predicted %.3g s against %.3g s for symplectic Euler at half its limit (dt %.3g)", implicit_cost,
+                             explicit_cost, explicit_scene.solver.dt)
+                       : fmt("; predicted %.3g s; symplectic Euler at half its limit (dt %.3g) ", implicit_cost,
+                             explicit_scene.solver.dt) +
+                             explicit_problem);
+  if (!pick_implicit)
+    c.time_reason = fmt("symplectic Euler at half its stability limit (dt %.3g): predicted %.3g s against %.3g s for implicit Euler",
+                        explicit_scene.solver.dt, explicit_cost, implicit_cost) +
+                    fmt(" at dt %.3g (C = %.3g /s from the pilot)", dt_implicit, C);
+  c.selection_seconds = seconds_since(t0);
+  if (out) *out = c;
+  Scene result = chosen;
+  result.frame_every = scene.frame_every;
+  result.render = scene.render;
+  return result;
+}
+
+std::string format_choice(const ModelChoice& c) {
+  std::string r = fmt("model for tolerance %.3g (chosen in %.2f s):\n", c.tolerance, c.selection_seconds);
+  r += "  mesh: " + c.mesh_reason + "\n";
+  r += "  drag: " + c.drag_reason + "\n";
+  r += "  time: " + c.time_reason + "\n";
+  for (const ModelAlternative& a : c.alternatives)
+    r += "    " + std::string(a.chosen ? "* " : "  ") + a.integrator + fmt(" dt %.3g s: predicted wall time %.3g s\n", a.dt, a.predicted_wall_time);
+  return r;
+}
+
+}  // namespace balloon

@@ -1,0 +1,75 @@
+#include "balloon/io/model_selection.hpp"
+
+#include <catch2/catch.hpp>
+#include <iostream>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+
+using namespace balloon;
+
+namespace {
+/// The reference for a chosen scene: a finer mesh (one icosphere level up), a quarter of the
+/// chosen dt with implicit Euler at a strict Newton tolerance, and the silhouette at 1e-3.
+Scene fine_reference(const Scene& chosen) {
+  Scene ref = chosen;
+  const int level = icosphere_spec_level(chosen.mesh);
+  if (level >= 0) ref.mesh = "icosphere:" + std::to_string(level + 1);
+  ref.solver.integrator = Integrator::ImplicitEuler;
+  ref.solver.dt = std::min(chosen.solver.dt / 4, 2e-3);
+  ref.solver.substeps = 1;
+  ref.solver.implicit_tolerance = 1e-10;
+  ref.drag_area = "silhouette";
+  ref.drag_accuracy = 1e-3;
+  return ref;
+}
+
+/// About 40 samples over the run, each a whole number of the chosen run's steps (the reference
+/// takes four steps for each of them).
+double sample_interval(const Scene& chosen) {
+  return chosen.solver.dt * std::max(1.0, std::round(chosen.duration / 40 / chosen.solver.dt));
+}
+
+void check_meets(const Scene& asked, double tol) {
+  ModelChoice c;
+  const Scene chosen = choose_model(asked, tol, &c);
+  std::cout << format_choice(c);
+  const Scene ref = fine_reference(chosen);
+  const double every = sample_interval(chosen);
+  const auto a = sample_run(chosen, every);
+  const auto b = sample_run(ref, every);
+  REQUIRE(a.size() > 10);
+  const double radius = std::cbrt(3.0 * a.front().volume / (4.0 * 3.14159265358979323846));
+  const double err = series_difference(a, b, radius);
+  INFO(asked.name << ": chosen " << chosen.mesh << ", " << integrator_name(chosen.solver.integrator) << " dt "
+                  << chosen.solver.dt << ", drag " << chosen.drag_area << "; error against the fine reference " << err
+                  << " over " << std::min(a.size(), b.size()) << " samples; tolerance " << tol);
+  std::cout << "  error against the fine reference: " << err << " (tolerance " << tol << ")\n";
+  CHECK(err <= tol);
+}
+}  // namespace
+
+TEST_CASE("The model chosen for a tolerance meets it against a fine reference: default scene", "[io][model]") {
+  Scene s = default_scene();
+  s.duration = 1.0;  // inflating and rising, before the pop
+  check_meets(s, 0.05);
+}
+
+TEST_CASE("The model chosen for a tolerance meets it against a fine reference: imported heart in a side wind", "[io][model]") {
+  Scene s = load_scene(std::string(BALLOON_SOURCE_DIR) + "/scenes/heart_foil.json");
+  s.duration = 0.05;  // the foil unfolding: its fastest part
+  check_meets(s, 0.05);
+}
+
+TEST_CASE("A tighter tolerance chooses a finer mesh and a smaller dt", "[io][model]") {
+  Scene s = default_scene();
+  s.duration = 1.0;
+  ModelChoice loose, tight;
+  choose_model(s, 0.05, &loose);
+  choose_model(s, 0.002, &tight);
+  CHECK(tight.level > loose.level);
+  CHECK(tight.predicted_mesh_error <= 0.002 / 3);
+  CHECK(tight.dt <= loose.dt);
+  CHECK_THROWS_AS(choose_model(s, 0.0), InvalidInput);
+  CHECK_THROWS_AS(choose_model(s, 1.5), InvalidInput);
+}
