@@ -14,5 +14,9 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$root/tool
 cd "$build"
 # ASan keeps freed memory in quarantine (256 MB), so resident memory grows by design here: the
 # "memory stays bounded" test is meaningful only in the normal build, where it runs.
+# The two "meets it against a fine reference" tests are minutes-long physics runs in this -O1
+# debug build (Eigen's assertions on); the normal build runs them, and "A tighter tolerance
+# chooses ..." takes the model-selection code through the sanitizers here.
 echo "test-sanitizers: excluding 'Memory stays bounded' (ASan's quarantine grows the resident set by design)"
-ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "Memory stays bounded"
+echo "test-sanitizers: excluding 'The model chosen for a tolerance meets it' (long runs; the normal build runs them)"
+ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "Memory stays bounded|The model chosen for a tolerance meets it"

@@ -69,7 +69,16 @@ TEST_CASE("A tighter tolerance chooses a finer mesh and a smaller dt", "[io][mod
   choose_model(s, 0.002, &tight);
   CHECK(tight.level > loose.level);
   CHECK(tight.predicted_mesh_error <= 0.002 / 3);
-  CHECK(tight.dt <= loose.dt);
+  // The integrator is chosen by timed cost, so it may differ between machines and builds; the
+  // implicit alternative's dt is set by accuracy alone, and it must shrink.
+  auto implicit_dt = [](const ModelChoice& c) {
+    for (const ModelAlternative& a : c.alternatives)
+      if (a.integrator == "implicit_euler") return a.dt;
+    return -1.0;
+  };
+  CHECK(implicit_dt(tight) > 0);
+  CHECK(implicit_dt(tight) <= implicit_dt(loose));
+  for (const ModelChoice* c : {&loose, &tight}) CHECK(c->predicted_time_error <= c->tolerance / 3 * (1 + 1e-9));
   CHECK_THROWS_AS(choose_model(s, 0.0), InvalidInput);
   CHECK_THROWS_AS(choose_model(s, 1.5), InvalidInput);
 }
