@@ -28,25 +28,34 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 /// Relative volume error of an icosphere of level L against its sphere: 0.55 · 4^−L.
 double mesh_error(int level) { return 0.55 * std::pow(4.0, -level); }
 
-/// Median wall time of one step of `scene` (a few steps after a short warm-up), s.
+/// Median wall time of one step of `scene` over its first steps, s. Throws SolverDiverged as the
+/// simulation does.
 double time_per_step(const Scene& scene, int steps) {
   const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
   Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
-  sim.step();
   std::vector<double> t;
   for (int s = 0; s < steps && !sim.popped(); ++s) {
     const auto t0 = Clock::now();
     sim.step();
     t.push_back(seconds_since(t0));
   }
-  if (t.empty()) return 0;
   std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return t[t.size() / 2];  // steps >= 1, and the first step always runs
 }
 
+/// 2/ω_max of the scene's envelope at rest, s (0 when it cannot be estimated).
 double stability_limit_of(const Scene& scene) {
   const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
-  return Simulation(env, scene_gas(scene, env), scene.environment, scene.solver, scene.position).stability_limit();
+  Scene probe = scene;
+  probe.solver.dt = 1.0;  // any valid dt: only the state matters
+  return Simulation(env, scene_gas(probe, env), probe.environment, probe.solver, probe.position).stability_limit();
+}
+
+/// frame_every / series_every (in steps) for the same simulated interval at the new dt.
+int rescale_every(int every, double old_dt, double new_dt) {
+  if (every <= 0) return every;
+  const double steps = std::round(every * old_dt / new_dt);
+  return static_cast<int>(std::clamp(steps, 1.0, 1e9));
 }
 
 }  // namespace
@@ -176,32 +185,45 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   const double radius = std::cbrt(3.0 * env.rest_volume / (4.0 * 3.14159265358979323846));
   const double error0 = 2.0 * series_difference(coarse, half, radius);  // first order: e(dt0) = 2 |q(dt0) − q(dt0/2)|
   const double C = std::max(error0 / dt0, 1e-12);
-  double dt_implicit = std::clamp(share / C, 1e-5, dt0);
+  double dt_implicit = std::clamp(share / C, std::min(1e-5, dt0), dt0);
   dt_implicit = std::min(dt_implicit, s.duration / 20);
 
   Scene implicit_scene = s;
   implicit_scene.solver.integrator = Integrator::ImplicitEuler;
-  implicit_scene.solver.dt = dt_implicit;
   implicit_scene.solver.substeps = 1;
   implicit_scene.solver.implicit_tolerance = std::clamp(share * 1e-3, 1e-9, 1e-6);
-  const double implicit_cost = time_per_step(implicit_scene, 5) * (s.duration / dt_implicit);
+  // The pilot ran on a coarser mesh: if Newton does not converge at this dt on the chosen one,
+  // halve it (which only lowers the error).
+  double implicit_step_cost = 0;
+  for (int attempt = 0;; ++attempt) {
+    implicit_scene.solver.dt = dt_implicit;
+    try {
+      implicit_step_cost = time_per_step(implicit_scene, 5);
+      break;
+    } catch (const SolverDiverged&) {
+      if (attempt >= 6) throw;
+      dt_implicit /= 2;
+    }
+  }
+  const double implicit_cost = implicit_step_cost * (s.duration / dt_implicit);
 
   // Symplectic Euler at half the stability limit: piloted too (a slack envelope under sudden
   // load wrinkles and pops under explicit integrators), against the finer implicit pilot.
-  auto symplectic = [](Scene sc) {
+  std::string explicit_problem;
+  auto symplectic = [&explicit_problem](Scene sc) {
     sc.solver.integrator = Integrator::SymplecticEuler;
     sc.solver.substeps = 1;
-    sc.solver.dt = 1.0;  // placeholder while the limit is estimated
-    sc.solver.dt = 0.5 * stability_limit_of(sc);
+    const double limit = stability_limit_of(sc);
+    if (!(limit > 0) && explicit_problem.empty()) explicit_problem = "has no stability limit estimate for this envelope";
+    sc.solver.dt = limit > 0 ? 0.5 * limit : 1.0;
     return sc;
   };
   const Scene explicit_scene = symplectic(s);
-  std::string explicit_problem;
-  {
+  if (explicit_problem.empty()) {
     const Scene sp = symplectic(pilot);
     std::vector<SeriesSample> run;
     try {
-      run = sample_run(sp, dt0);
+      if (explicit_problem.empty()) run = sample_run(sp, dt0);
     } catch (const SolverDiverged&) {
       explicit_problem = "diverged in the pilot";
     }
@@ -212,10 +234,18 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       if (e > share + error0 / 2) explicit_problem = fmt("differed from the implicit pilot by %.2g in the pilot", e);
     }
   }
-  const double explicit_cost = explicit_problem.empty() ? time_per_step(explicit_scene, 20) * (s.duration / explicit_scene.solver.dt) : 0.0;
+  double explicit_cost = 0;
+  if (explicit_problem.empty()) {
+    try {
+      explicit_cost = time_per_step(explicit_scene, 20) * (s.duration / explicit_scene.solver.dt);
+    } catch (const SolverDiverged&) {
+      explicit_problem = "diverged on the chosen mesh";
+    }
+  }
 
-  ModelAlternative imp{integrator_name(Integrator::ImplicitEuler), dt_implicit, implicit_cost, C * dt_implicit, false};
-  ModelAlternative sym{integrator_name(Integrator::SymplecticEuler), explicit_scene.solver.dt, explicit_cost, 0.0, false};
+  ModelAlternative imp{integrator_name(Integrator::ImplicitEuler), dt_implicit, implicit_cost, C * dt_implicit, false, true, ""};
+  ModelAlternative sym{integrator_name(Integrator::SymplecticEuler), explicit_scene.solver.dt, explicit_cost, 0.0, false,
+                       explicit_problem.empty(), explicit_problem};
   const bool pick_implicit = !explicit_problem.empty() || implicit_cost <= explicit_cost;
   (pick_implicit ? imp : sym).chosen = true;
   c.alternatives = {imp, sym};
@@ -239,7 +269,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   c.selection_seconds = seconds_since(t0);
   if (out) *out = c;
   Scene result = chosen;
-  result.frame_every = scene.frame_every;
+  result.frame_every = rescale_every(scene.frame_every, scene.solver.dt, chosen.solver.dt);
+  result.series_every = rescale_every(scene.series_every, scene.solver.dt, chosen.solver.dt);
   result.render = scene.render;
   return result;
 }
@@ -250,7 +281,9 @@ std::string format_choice(const ModelChoice& c) {
   r += "  drag: " + c.drag_reason + "\n";
   r += "  time: " + c.time_reason + "\n";
   for (const ModelAlternative& a : c.alternatives)
-    r += "    " + std::string(a.chosen ? "* " : "  ") + a.integrator + fmt(" dt %.3g s: predicted wall time %.3g s\n", a.dt, a.predicted_wall_time);
+    r += "    " + std::string(a.chosen ? "* " : "  ") + a.integrator +
+         (a.usable ? fmt(" dt %.3g s: predicted wall time %.3g s\n", a.dt, a.predicted_wall_time)
+                   : fmt(" dt %.3g s: not usable, it ", a.dt) + a.problem + "\n");
   return r;
 }
 

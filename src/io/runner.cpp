@@ -91,8 +91,10 @@ std::string summary_json(const RunSummary& s) {
     for (const ModelAlternative& a : m.alternatives)
       alts.push_back({{"integrator", a.integrator},
                       {"dt", a.dt},
-                      {"predicted_wall_time", a.predicted_wall_time},
+                      {"predicted_wall_time", a.usable ? nlohmann::json(a.predicted_wall_time) : nlohmann::json(nullptr)},
                       {"predicted_time_error", a.predicted_time_error},
+                      {"usable", a.usable},
+                      {"problem", a.problem},
                       {"chosen", a.chosen}});
     j["model"] = {{"tolerance", m.tolerance},
                   {"mesh", {{"level", m.level}, {"predicted_error", m.predicted_mesh_error}, {"reason", m.mesh_reason}}},

@@ -296,6 +296,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"}));
     s.solver.dt = so.positive("dt", s.solver.dt, "s");
     s.solver.substeps = so.integer("substeps", s.solver.substeps, 1);
+    s.solver.threads = so.integer("threads", s.solver.threads, 0);
     s.duration = so.positive("duration", s.duration, "s");
     s.tolerance = so.non_negative("tolerance", s.tolerance, "(relative; 0 = off)");
     if (s.tolerance >= 1.0) so.fail("tolerance", "must be below 1 (it is a relative error, e.g. 0.01 for 1%), got " + num(s.tolerance));
@@ -379,6 +380,7 @@ std::string scene_to_json(const Scene& s) {
   j["solver"] = {{"integrator", integrator_name(s.solver.integrator)},
                  {"dt", s.solver.dt},
                  {"substeps", s.solver.substeps},
+                 {"threads", s.solver.threads},
                  {"duration", s.duration},
                  {"tolerance", s.tolerance},
                  {"after_pop", s.stop_at_pop ? "stop" : "continue"}};

@@ -195,7 +195,8 @@ struct Simulation::ImplicitWorkspace {
   NewtonWorkspace newton;
   Vertices x_n, x_tilde, X, fext;
   double scale = 0;      // force_scale() at the last refresh
-  long scale_step = -1;  // the step it was computed at
+  long substeps = 0;     // implicit substeps taken
+  long scale_step = -1;  // the substep it was computed at (-1: refresh at the next one)
   bool scale_popped = false;
   double floor = -1;     // k L0 of the stiffest spring
 };
@@ -244,6 +245,15 @@ void Simulation::set_state(const Vertices& X, const Vertices& Vel) {
   Vel_ = Vel;
   have_acceleration_ = false;
   ++steps_state_;
+  if (implicit_) implicit_->scale_step = -1;
+}
+
+bool Simulation::threads_available() {
+#if defined(_OPENMP)
+  return true;
+#else
+  return false;
+#endif
 }
 
 Eigen::Vector3d Simulation::mass_centroid(const Vertices& X) const {
@@ -513,6 +523,10 @@ void Simulation::fused_substep(double h) {
 
 void Simulation::substep(double h) {
   const Eigen::Index n = X_.rows();
+  const bool fused = opt_.integrator != Integrator::ImplicitEuler;
+  // Backward Euler takes the gas at the end of the step (pressure and mass): the inflow goes in
+  // first. The explicit integrators take it at the start, and add the inflow after the move.
+  if (!fused && opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   if (gas_mass != inv_mass_gas_ || inv_mass_.size() != n) {
     inv_mass_.resize(n);
@@ -523,13 +537,10 @@ void Simulation::substep(double h) {
     }
     inv_mass_gas_ = gas_mass;
   }
-  const bool fused = opt_.integrator != Integrator::ImplicitEuler;
   if (fused) {
     fused_substep(h);
     if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   } else {
-    // Backward Euler takes the gas at the end of the step too: the inflow goes in first.
-    if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
     implicit_step(h);
     ++steps_state_;  // X_ moved
   }
@@ -552,9 +563,10 @@ void Simulation::implicit_step(double h) {
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
   // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.
-  if (w.scale_step < 0 || steps_ - w.scale_step >= 16 || w.scale_popped != popped()) {
+  ++w.substeps;
+  if (w.scale_step < 0 || w.substeps - w.scale_step >= 16 || w.scale_popped != popped()) {
     w.scale = force_scale(X_);
-    w.scale_step = steps_;
+    w.scale_step = w.substeps;
     w.scale_popped = popped();
   }
   if (w.floor < 0) {
@@ -598,6 +610,7 @@ void Simulation::step() {
       Vel_ = V_prev_;
       ++steps_state_;
       have_acceleration_ = false;
+      if (implicit_) implicit_->scale_step = -1;
       time_ = t0;
       gas_.moles = n0;
       lengths_ = lengths_prev_;

@@ -71,14 +71,15 @@ TEST_CASE("A tighter tolerance chooses a finer mesh and a smaller dt", "[io][mod
   CHECK(tight.predicted_mesh_error <= 0.002 / 3);
   // The integrator is chosen by timed cost, so it may differ between machines and builds; the
   // implicit alternative's dt is set by accuracy alone, and it must shrink.
-  auto implicit_dt = [](const ModelChoice& c) {
+  auto implicit = [](const ModelChoice& c) {
     for (const ModelAlternative& a : c.alternatives)
-      if (a.integrator == "implicit_euler") return a.dt;
-    return -1.0;
+      if (a.integrator == "implicit_euler") return a;
+    FAIL("no implicit alternative");
+    return ModelAlternative{};
   };
-  CHECK(implicit_dt(tight) > 0);
-  CHECK(implicit_dt(tight) <= implicit_dt(loose));
-  for (const ModelChoice* c : {&loose, &tight}) CHECK(c->predicted_time_error <= c->tolerance / 3 * (1 + 1e-9));
+  CHECK(implicit(tight).dt > 0);
+  CHECK(implicit(tight).dt < implicit(loose).dt);  // 0.002 / 3 / C lies below the pilot's cap
+  for (const ModelChoice* c : {&loose, &tight}) CHECK(implicit(*c).predicted_time_error <= c->tolerance / 3 * (1 + 1e-9));
   CHECK_THROWS_AS(choose_model(s, 0.0), InvalidInput);
   CHECK_THROWS_AS(choose_model(s, 1.5), InvalidInput);
 }

@@ -341,6 +341,8 @@ TEST_CASE("The explicit integrators' fused passes apply -grad U, and one or two 
     }
   }
   SECTION("two threads reproduce one thread bit for bit, with gravity, drag, wind and damping") {
+    if (!Simulation::threads_available())
+      WARN("built without OpenMP: both runs below are serial, so this section only checks the fixed halves");
     for (Integrator method : {Integrator::ExplicitEuler, Integrator::SymplecticEuler, Integrator::VelocityVerlet}) {
       Environment e;
       e.wind = Eigen::Vector3d(2.0, 0.5, 0.0);

@@ -38,6 +38,8 @@ struct ModelAlternative {
   double predicted_wall_time = 0;   ///< s, for the whole scene
   double predicted_time_error = 0;  ///< relative
   bool chosen = false;
+  bool usable = true;               ///< false: it failed in the pilot (see problem)
+  std::string problem;              ///< why it is not usable, or ""
 };
 
 struct ModelChoice {
@@ -68,8 +70,11 @@ double series_difference(const std::vector<SeriesSample>& a, const std::vector<S
 /// duration or its pop. Throws SolverDiverged as the simulation does.
 std::vector<SeriesSample> sample_run(const Scene& scene, double every);
 
-/// The scene with its model chosen for `tolerance` (0 < tolerance < 1), and the choice. Throws
-/// InvalidInput for a tolerance outside (0, 1), and whatever the scene's mesh import throws.
+/// The scene with its model chosen for `tolerance` (0 < tolerance < 1), and the choice. The
+/// output intervals (frame_every, series_every, in steps) are rescaled to the chosen dt, so they
+/// keep their simulated time. Throws InvalidInput for a tolerance outside (0, 1), whatever the
+/// scene's mesh import throws, and SolverDiverged when implicit Euler fails in every pilot (the
+/// runner reports that as a diverged run).
 Scene choose_model(const Scene& scene, double tolerance, ModelChoice* choice = nullptr);
 
 /// The choice as a few lines for the terminal report.

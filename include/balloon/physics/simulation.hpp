@@ -133,6 +133,9 @@ class Simulation {
   int implicit_newton_iterations() const { return newton_iterations_; }
   int implicit_cg_iterations() const { return cg_iterations_; }
 
+  /// True when the library was built with OpenMP, so `threads` > 1 really runs in parallel.
+  static bool threads_available();
+
   /// Sets positions and velocities (e.g. to start from an equilibrium). #V by 3 each.
   void set_state(const Vertices& X, const Vertices& Vel);
 
