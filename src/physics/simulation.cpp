@@ -95,6 +95,11 @@ class ImplicitObjective final : public Objective {
     const Eigen::VectorXd& rest = env_->rest.rest_lengths();
     const Eigen::VectorXd& k = env_->stiffness;
     const Eigen::Index n = X.rows();
+    // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
+    // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken.
+    // Newton's convergence test is on the true gradient, so only the iteration count can change
+    // (level 5 at dt 1/240: 12% less time per step for 8% more Newton iterations).
+    if (Xl_.rows() == n && (X - Xl_).cwiseAbs().maxCoeff() <= 1e-3 * rest.minCoeff()) return;
     Xl_ = X;
     u_.resize(E.rows(), 3);
     lateral_.resize(E.rows());
