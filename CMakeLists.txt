@@ -58,6 +58,7 @@ add_library(balloon_geometry STATIC
   src/geometry/embree_scene.cpp
   src/geometry/silhouette.cpp
   src/geometry/sphere_meshes.cpp
+  src/geometry/subdivide.cpp
 )
 target_include_directories(balloon_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_geometry

@@ -14,6 +14,7 @@ add_executable(geometry_tests
   geometry/validation_test.cpp
   geometry/silhouette_test.cpp
   geometry/sphere_meshes_test.cpp
+  geometry/subdivide_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry balloon_physics)
 target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})

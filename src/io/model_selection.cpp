@@ -122,7 +122,24 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     if (level > 2) c.mesh_reason += fmt(" (level %.0f: %.2g)", level - 1, mesh_error(level - 1));
     s.mesh = "icosphere:" + std::to_string(level);
   } else {
-    c.mesh_reason = "imported mesh kept as it is (balloon does not remesh); its discretisation is not counted in the tolerance";
+    // An imported envelope: its surface is given, but how finely it deforms is not. The
+    // icosphere fit carried over by edge length: level L has mean edge h ≈ 1.1 R 2^−L, so
+    // e = 0.55 · 4^−L = 0.45 (h / R)², with R = sqrt(A / 4π) the radius of the envelope's area
+    // (for a flat foil the volume's radius would be far too small); each subdivision halves h.
+    const TriMesh m0 = scene_mesh(s);
+    const double h = m0.rest_lengths().mean();
+    const double R = std::sqrt(surface_area(m0.V(), m0.F()) / (4.0 * 3.14159265358979323846));
+    const double err0 = 0.45 * (h / R) * (h / R);
+    int extra = 0;
+    while (extra < 2 && err0 * std::pow(4.0, -extra) > share && scene.subdivide + extra < 4) ++extra;
+    s.subdivide = scene.subdivide + extra;
+    c.subdivide = s.subdivide;
+    c.predicted_mesh_error = err0 * std::pow(4.0, -extra);
+    c.mesh_reason = fmt("imported mesh, %.0f more midpoint subdivision(s): mean edge %.3g of the area radius, so the icosphere "
+                        "fit 0.45 (h/R)^2 puts the deformed shape's discretisation error at %.2g, %.2g chosen; the rest surface "
+                        "itself is as imported",
+                        extra, h / R, err0, c.predicted_mesh_error);
+    c.mesh_reason.insert(c.mesh_reason.find("; the rest"), fmt(" (share %.2g)", share));
   }
   const EnvelopeModel env = make_envelope(scene_mesh(s), s.envelope_mass, s.material);
 
@@ -162,7 +179,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   // 3. Time: implicit Euler's C from a pilot pair, against symplectic Euler at half its limit.
   Scene pilot = s;
   if (given >= 0) pilot.mesh = "icosphere:2";
-  else pilot.duration = std::min(s.duration, 0.5);
+  else pilot.duration = std::min(s.duration, 0.1);
+  pilot.drag_area = "sphere";  // cheap, and the same in every pilot
   pilot.solver.integrator = Integrator::ImplicitEuler;
   pilot.solver.substeps = 1;
   pilot.solver.implicit_tolerance = 1e-8;

@@ -97,7 +97,7 @@ std::string summary_json(const RunSummary& s) {
                       {"problem", a.problem},
                       {"chosen", a.chosen}});
     j["model"] = {{"tolerance", m.tolerance},
-                  {"mesh", {{"level", m.level}, {"predicted_error", m.predicted_mesh_error}, {"reason", m.mesh_reason}}},
+                  {"mesh", {{"level", m.level}, {"subdivide", m.subdivide}, {"predicted_error", m.predicted_mesh_error}, {"reason", m.mesh_reason}}},
                   {"drag", {{"method", m.drag_area}, {"accuracy", m.drag_accuracy}, {"reason", m.drag_reason}}},
                   {"time", {{"integrator", integrator_name(m.integrator)}, {"dt", m.dt}, {"predicted_error", m.predicted_time_error},
                             {"reason", m.time_reason}}},

@@ -207,6 +207,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.mesh = e.string("mesh", s.mesh);
     s.radius = e.positive("radius", s.radius, "m");
     s.scale = e.positive("scale", s.scale, "(a factor)");
+    s.subdivide = e.integer("subdivide", s.subdivide, 0);
+    if (s.subdivide > 4) e.fail("subdivide", "must be 0..4 (each level multiplies the faces by 4), got " + std::to_string(s.subdivide));
     s.envelope_mass = e.positive("mass", s.envelope_mass, "kg");
     s.position = e.vector3("position", s.position);
     {
@@ -339,6 +341,7 @@ std::string scene_to_json(const Scene& s) {
   j["envelope"] = {{"mesh", s.mesh},
                    {"radius", s.radius},
                    {"scale", s.scale},
+                   {"subdivide", s.subdivide},
                    {"mass", s.envelope_mass},
                    {"position", {s.position.x(), s.position.y(), s.position.z()}},
                    {"import",

@@ -4,6 +4,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/subdivide.hpp"
 #include "balloon/io/scene.hpp"
 
 namespace balloon {
@@ -15,12 +16,17 @@ TriMesh scene_mesh(const Scene& s, ImportReport* report) {
   } catch (const InvalidInput& e) {
     throw InvalidInput(s.name + ": 'envelope.mesh': " + e.what());
   }
-  if (level >= 0) return icosphere(level, s.radius);
-  namespace fs = std::filesystem;
-  fs::path p(s.mesh);
-  if (p.is_relative() && !s.base_dir.empty()) p = fs::path(s.base_dir) / p;
-  TriMesh m = load_envelope(p.string(), s.import, report);
-  if (s.scale != 1.0) return TriMesh(s.scale * m.V(), m.F());
+  TriMesh m;
+  if (level >= 0) {
+    m = icosphere(level, s.radius);
+  } else {
+    namespace fs = std::filesystem;
+    fs::path p(s.mesh);
+    if (p.is_relative() && !s.base_dir.empty()) p = fs::path(s.base_dir) / p;
+    m = load_envelope(p.string(), s.import, report);
+    if (s.scale != 1.0) m = TriMesh(s.scale * m.V(), m.F());
+  }
+  for (int k = 0; k < s.subdivide; ++k) m = subdivide_midpoint(m);
   return m;
 }
 

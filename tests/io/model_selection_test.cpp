@@ -14,6 +14,8 @@ namespace {
 Scene fine_reference(const Scene& chosen) {
   Scene ref = chosen;
   const int level = icosphere_spec_level(chosen.mesh);
+  // An imported mesh keeps its subdivision: one more makes the reference 4x larger at a quarter
+  // of the dt, too slow for a unit test; its mesh share is the carried-over icosphere model.
   if (level >= 0) ref.mesh = "icosphere:" + std::to_string(level + 1);
   ref.solver.integrator = Integrator::ImplicitEuler;
   ref.solver.dt = std::min(chosen.solver.dt / 4, 2e-3);

@@ -153,3 +153,11 @@ TEST_CASE("drag.area auto picks the projection for a convex balloon and the silh
   CHECK(b.final_silhouette_area > 0);
   fs::remove_all(out);
 }
+
+TEST_CASE("envelope.subdivide splits every face of the scene mesh in four; out-of-range values are refused", "[io][scene]") {
+  Scene s = parse_scene(R"({"envelope": {"mesh": "icosphere:1", "subdivide": 2}})", "sub.json");
+  const TriMesh m = scene_mesh(s);
+  CHECK(m.num_faces() == 80 * 16);
+  CHECK_THROWS_WITH(parse_scene(R"({"envelope": {"subdivide": 5}})", "bad.json"), Catch::Contains("envelope.subdivide"));
+  CHECK_THROWS_WITH(parse_scene(R"({"envelope": {"subdivide": -1}})", "bad.json"), Catch::Contains("envelope.subdivide"));
+}

@@ -7,15 +7,18 @@
 /// The tolerance is split in three equal shares, one per error source, each from its own model:
 ///  - mesh: an icosphere of level L misses the sphere's volume by e(L) = 0.55 · 4^−L (fitted to
 ///    `balloon check icosphere:L` for L = 3..6: 8.6e−3, 2.2e−3, 5.4e−4, 1.4e−4); the coarsest L
-///    in 2..6 with e(L) ≤ tol/3. An imported mesh is kept as it is (balloon does not remesh), and
-///    the choice says so;
+///    in 2..6 with e(L) ≤ tol/3. An imported mesh keeps its surface; the number of midpoint
+///    subdivisions (0..2 more) comes from the same fit carried over by edge length,
+///    e = 0.45 (h/R)² (level L has mean edge h ≈ 1.1 R 2^−L; R = sqrt(A/4π), h halving per
+///    subdivision). That is a model, not a measurement: for the bear a pilot pair of runs with
+///    and without one more subdivision measured 1.0e−3 where it predicts 2.4e−3;
 ///  - drag area: the equal-volume sphere where it is within tol/3 of the silhouette at rest along
 ///    the axes and a diagonal, else the face projection where that is (a convex envelope), else
 ///    the silhouette cast for an accuracy of tol/3;
 ///  - time: implicit Euler is first order, so its error is C·dt. C is measured on the scene
 ///    itself: a pilot runs the scene (at icosphere level 2 for an icosphere: the study shows the
 ///    trajectory error of implicit Euler does not depend on the level; the imported mesh itself
-///    otherwise, over at most 0.5 s) at dt0 and dt0/2, and the difference of their volume, gauge
+///    otherwise, over at most 0.1 s; the pilots use the sphere's drag area) at dt0 and dt0/2, and the difference of their volume, gauge
 ///    pressure and centroid series is C·dt0/2 (Richardson). dt = (tol/3) / C, at most dt0 (dt0
 ///    starts at 8 ms and halves until the pilot runs). Symplectic Euler at half its stability
 ///    limit is the alternative, piloted the same way (a slack envelope can wrinkle and pop under
@@ -44,7 +47,8 @@ struct ModelAlternative {
 
 struct ModelChoice {
   double tolerance = 0;
-  int level = -1;                   ///< icosphere level chosen; −1 for an imported mesh (kept)
+  int level = -1;                   ///< icosphere level chosen; −1 for an imported mesh
+  int subdivide = 0;                ///< midpoint subdivisions chosen for an imported mesh
   double predicted_mesh_error = 0;  ///< relative, from the e(L) model (0 when not modelled)
   std::string mesh_reason;
   std::string drag_area;            ///< sphere | projection | silhouette

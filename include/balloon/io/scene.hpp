@@ -21,6 +21,7 @@ struct Scene {
   std::string mesh = "icosphere:3";   ///< "icosphere:LEVEL" or a mesh file (relative to the scene)
   double radius = 0.15;               ///< icosphere radius, m
   double scale = 1.0;                 ///< factor applied to a mesh file's coordinates (to metres)
+  int subdivide = 0;                  ///< midpoint subdivisions of the envelope (0..4), after import
   ImportOptions import;               ///< weld / repair options for a mesh file
   double envelope_mass = 0.004;       ///< kg
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< vertex centroid at start, m (z = altitude)
