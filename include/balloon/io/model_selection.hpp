@@ -10,8 +10,9 @@
 ///    in 2..6 with e(L) ≤ tol/3. An imported mesh keeps its surface; the number of midpoint
 ///    subdivisions (0..2 more) comes from the same fit carried over by edge length,
 ///    e = 0.45 (h/R)² (level L has mean edge h ≈ 1.1 R 2^−L; R = sqrt(A/4π), h halving per
-///    subdivision). That is a model, not a measurement: for the bear a pilot pair of runs with
-///    and without one more subdivision measured 1.0e−3 where it predicts 2.4e−3;
+///    subdivision). That is a model, not a measurement: for the bear it predicts 2.4e−3; an
+///    interim pilot pair of 0.1 s runs with and without one more subdivision measured 1.0e−3,
+///    but cost 20 s of selection, so it was dropped;
 ///  - drag area: the equal-volume sphere where it is within tol/3 of the silhouette at rest along
 ///    the axes and a diagonal, else the face projection where that is (a convex envelope), else
 ///    the silhouette cast for an accuracy of tol/3;
