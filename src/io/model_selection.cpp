@@ -121,22 +121,24 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
                     " the mesh's share tol/3 = " + fmt("%.2g", share);
     if (level > 2) c.mesh_reason += fmt(" (level %.0f: %.2g)", level - 1, mesh_error(level - 1));
     s.mesh = "icosphere:" + std::to_string(level);
+    if (s.subdivide > 0) c.mesh_reason += " (the scene's envelope.subdivide is dropped: the level is the refinement here)";
+    s.subdivide = 0;
   } else {
     // An imported envelope: its surface is given, but how finely it deforms is not. The
-    // icosphere fit carried over by edge length: level L has mean edge h ≈ 1.1 R 2^−L, so
-    // e = 0.55 · 4^−L = 0.45 (h / R)², with R = sqrt(A / 4π) the radius of the envelope's area
+    // icosphere fit carried over by edge length: level L has mean edge h = 1.2 R 2^−L, so
+    // e = 0.55 · 4^−L = 0.376 (h / R)², with R = sqrt(A / 4π) the radius of the envelope's area
     // (for a flat foil the volume's radius would be far too small); each subdivision halves h.
     const TriMesh m0 = scene_mesh(s);
     const double h = m0.rest_lengths().mean();
     const double R = std::sqrt(surface_area(m0.V(), m0.F()) / (4.0 * 3.14159265358979323846));
-    const double err0 = 0.45 * (h / R) * (h / R);
+    const double err0 = 0.376 * (h / R) * (h / R);
     int extra = 0;
     while (extra < 2 && err0 * std::pow(4.0, -extra) > share && scene.subdivide + extra < 4) ++extra;
     s.subdivide = scene.subdivide + extra;
     c.subdivide = s.subdivide;
     c.predicted_mesh_error = err0 * std::pow(4.0, -extra);
     c.mesh_reason = fmt("imported mesh, %.0f more midpoint subdivision(s): mean edge %.3g of the area radius, so the icosphere "
-                        "fit 0.45 (h/R)^2 puts the deformed shape's discretisation error at %.2g, %.2g chosen; the rest surface "
+                        "fit 0.376 (h/R)^2 puts the deformed shape's discretisation error at %.2g, %.2g chosen; the rest surface "
                         "itself is as imported",
                         extra, h / R, err0, c.predicted_mesh_error);
     c.mesh_reason.insert(c.mesh_reason.find("; the rest"), fmt(" (share %.2g)", share));

@@ -1,5 +1,6 @@
 // The envelope mesh of a scene (kept apart from scene.cpp so the scene parser builds without
 // CGAL, e.g. for the fuzzer).
+#include <cmath>
 #include <filesystem>
 
 #include "balloon/errors.hpp"
@@ -26,6 +27,11 @@ TriMesh scene_mesh(const Scene& s, ImportReport* report) {
     m = load_envelope(p.string(), s.import, report);
     if (s.scale != 1.0) m = TriMesh(s.scale * m.V(), m.F());
   }
+  const double faces = static_cast<double>(m.num_faces()) * std::pow(4.0, s.subdivide);
+  if (faces > static_cast<double>(s.import.limits.max_faces))
+    throw InvalidInput(s.name + ": 'envelope.subdivide' " + std::to_string(s.subdivide) + " would make " +
+                       std::to_string(static_cast<long long>(faces)) + " faces, over the limit of " +
+                       std::to_string(s.import.limits.max_faces) + ": subdivide less, or raise envelope.import.max_faces");
   for (int k = 0; k < s.subdivide; ++k) m = subdivide_midpoint(m);
   return m;
 }

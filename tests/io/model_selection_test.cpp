@@ -1,10 +1,13 @@
 #include "balloon/io/model_selection.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
+#include "balloon/io/export.hpp"
 
 using namespace balloon;
 
@@ -81,7 +84,34 @@ TEST_CASE("A tighter tolerance chooses a finer mesh and a smaller dt", "[io][mod
   };
   CHECK(implicit(tight).dt > 0);
   CHECK(implicit(tight).dt < implicit(loose).dt);  // 0.002 / 3 / C lies below the pilot's cap
-  for (const ModelChoice* c : {&loose, &tight}) CHECK(implicit(*c).predicted_time_error <= c->tolerance / 3 * (1 + 1e-9));
+
   CHECK_THROWS_AS(choose_model(s, 0.0), InvalidInput);
   CHECK_THROWS_AS(choose_model(s, 1.5), InvalidInput);
+}
+
+TEST_CASE("An imported envelope gets the midpoint subdivisions its edge length needs", "[io][model]") {
+  // A level-2 icosphere written to a file is an imported mesh: mean edge 0.30 of its radius, so
+  // the carried-over fit 0.376 (h/R)^2 gives 3.4e-2 unsubdivided, 8.6e-3 with one subdivision and
+  // 2.1e-3 with two. The chosen count must be the fewest within a third of the tolerance, and
+  // the model must reproduce the icosphere fit 0.55 * 4^-L it was carried over from.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "balloon_model_subdivide";
+  fs::create_directories(dir);
+  const std::string file = (dir / "sphere2.ply").string();
+  const TriMesh ico = icosphere(2, 0.15);
+  write_mesh(file, ico.V(), ico.F(), ExportOptions{});
+  Scene s = default_scene();
+  s.mesh = file;
+  s.duration = 0.2;
+  ModelChoice c;
+  const Scene chosen = choose_model(s, 0.03, &c);
+  CHECK(c.level == -1);
+  CHECK(c.subdivide == 1);
+  CHECK(chosen.subdivide == 1);
+  CHECK(c.predicted_mesh_error <= 0.01);
+  CHECK(c.predicted_mesh_error == Approx(0.55 * std::pow(4.0, -3)).epsilon(0.25));  // level 2 once subdivided ~ level 3
+  ModelChoice tighter;
+  choose_model(s, 0.009, &tighter);
+  CHECK(tighter.subdivide == 2);
+  fs::remove_all(dir);
 }

@@ -161,3 +161,15 @@ TEST_CASE("envelope.subdivide splits every face of the scene mesh in four; out-o
   CHECK_THROWS_WITH(parse_scene(R"({"envelope": {"subdivide": 5}})", "bad.json"), Catch::Contains("envelope.subdivide"));
   CHECK_THROWS_WITH(parse_scene(R"({"envelope": {"subdivide": -1}})", "bad.json"), Catch::Contains("envelope.subdivide"));
 }
+
+TEST_CASE("The new solver and envelope keys round-trip with non-default values", "[io][scene]") {
+  const Scene s = parse_scene(R"({"envelope": {"subdivide": 2}, "solver": {"threads": 2, "tolerance": 0.01}})", "keys.json");
+  CHECK(s.subdivide == 2);
+  CHECK(s.solver.threads == 2);
+  CHECK(s.tolerance == 0.01);
+  const Scene again = parse_scene(scene_to_json(s), "again.json");
+  CHECK(again.subdivide == 2);
+  CHECK(again.solver.threads == 2);
+  CHECK(again.tolerance == 0.01);
+  CHECK_THROWS_WITH(parse_scene(R"({"solver": {"tolerance": 1.5}})", "bad.json"), Catch::Contains("solver.tolerance"));
+}

@@ -9,8 +9,8 @@
 ///    `balloon check icosphere:L` for L = 3..6: 8.6e−3, 2.2e−3, 5.4e−4, 1.4e−4); the coarsest L
 ///    in 2..6 with e(L) ≤ tol/3. An imported mesh keeps its surface; the number of midpoint
 ///    subdivisions (0..2 more) comes from the same fit carried over by edge length,
-///    e = 0.45 (h/R)² (level L has mean edge h ≈ 1.1 R 2^−L; R = sqrt(A/4π), h halving per
-///    subdivision). That is a model, not a measurement: for the bear it predicts 2.4e−3; an
+///    e = 0.376 (h/R)² (level L has mean edge h = 1.2 R 2^−L; R = sqrt(A/4π), h halving per
+///    subdivision). That is a model, not a measurement: for the bear it predicts 2.0e−3; an
 ///    interim pilot pair of 0.1 s runs with and without one more subdivision measured 1.0e−3,
 ///    but cost 20 s of selection, so it was dropped;
 ///  - drag area: the equal-volume sphere where it is within tol/3 of the silhouette at rest along
@@ -78,8 +78,8 @@ std::vector<SeriesSample> sample_run(const Scene& scene, double every);
 /// The scene with its model chosen for `tolerance` (0 < tolerance < 1), and the choice. The
 /// output intervals (frame_every, series_every, in steps) are rescaled to the chosen dt, so they
 /// keep their simulated time. Throws InvalidInput for a tolerance outside (0, 1), whatever the
-/// scene's mesh import throws, and SolverDiverged when implicit Euler fails in every pilot (the
-/// runner reports that as a diverged run).
+/// scene's mesh import throws, and SolverDiverged when implicit Euler fails in every pilot
+/// (`balloon simulate` then prints the message and exits with status 3, writing nothing).
 Scene choose_model(const Scene& scene, double tolerance, ModelChoice* choice = nullptr);
 
 /// The choice as a few lines for the terminal report.
