@@ -185,6 +185,14 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
       return kOk;
     };
   });
+  CLI::App* fail = cmd->add_subcommand("failures", "Where each method fails: one run per case (CSV)");
+  fail->add_option("--out", a->out, "Folder for the CSV")->capture_default_str();
+  fail->callback([a, &run] {
+    run = [a] {
+      study_failures(a->out);
+      return kOk;
+    };
+  });
   integ->callback([a, &run] {
     run = [a] {
       study_integrators(a->out, a->min_level, a->max_level, a->quick);

@@ -381,3 +381,147 @@ void render_charts(const std::string& dir) {
 }
 
 }  // namespace balloon::cli
+
+namespace balloon::cli {
+
+void study_failures(const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  std::string csv = "case,integrator,k,dt,dt_over_limit,steps,status,detail\n";
+  char row[512];
+  auto report = [&](const char* name, Integrator in, double k, double dt, double limit, long steps, const std::string& status,
+                    const std::string& detail) {
+    std::printf("%-44s %-17s k %6.0f  dt %9.3g (%7.3g x limit)  %6ld steps  %-9s %s\n", name, integrator_name(in).c_str(), k, dt,
+                dt / limit, steps, status.c_str(), detail.c_str());
+    std::snprintf(row, sizeof row, "%s,%s,%g,%g,%g,%ld,%s,\"%s\"\n", name, integrator_name(in).c_str(), k, dt, dt / limit, steps,
+                  status.c_str(), detail.c_str());
+    csv += row;
+  };
+  auto model = [](double k) {
+    Material m;
+    m.k = k;
+    return make_envelope(icosphere(3, 0.15), 0.004, m);
+  };
+  // Runs `steps` steps from `start` (at rest); returns status and a detail.
+  auto go = [](Simulation& sim, long steps, long* done, std::string* detail) {
+    try {
+      for (*done = 0; *done < steps && !sim.popped(); ++*done) sim.step();
+    } catch (const SolverDiverged& e) {
+      *detail = e.what();
+      const size_t cut = detail->find(". Step h");
+      if (cut != std::string::npos) detail->resize(cut);
+      return std::string("diverged");
+    }
+    if (sim.popped()) {
+      char b[160];
+      std::snprintf(b, sizeof b, "popped at t = %.4g s, L/L0 = %.3f", sim.pop_event()->time, sim.pop_event()->stretch);
+      *detail = b;
+      return std::string("popped");
+    }
+    return std::string("ok");
+  };
+  std::printf("where each method fails (icosphere level 3, 4 g; one run per row)\n\n");
+  {
+    // 1. Explicit Euler, undamped, below the limit: its energy grows at every step.
+    const EnvelopeModel env = model(300);
+    const Gas gas = fill(env, 2.0);
+    const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+    for (Integrator in : {Integrator::ExplicitEuler, Integrator::SymplecticEuler}) {
+      SimulationOptions o;
+      o.integrator = in;
+      Simulation probe(env, gas, still_air(false), o);
+      probe.set_state(eq.X, Vertices::Zero(eq.X.rows(), 3));
+      const double limit = probe.stability_limit();
+      o.dt = 0.1 * limit;
+      Simulation sim(env, gas, still_air(false), o);
+      sim.set_state(1.01 * eq.X, Vertices::Zero(eq.X.rows(), 3));
+      const double e0 = sim.diagnostics().energy;
+      long done = 0;
+      std::string detail;
+      const std::string status = go(sim, 3000, &done, &detail);
+      if (status == "ok") {
+        char b[160];
+        std::snprintf(b, sizeof b, "energy after %ld steps: %+.3g J (from %.6g J)", done, sim.diagnostics().energy - e0, e0);
+        detail = b;
+      }
+      report("undamped, breathing, 0.1 x limit", in, 300, o.dt, limit, done, status, detail);
+    }
+  }
+  {
+    // 2. Stiff springs at the dt of soft ones: 10x k shrinks the limit by about sqrt(10).
+    const EnvelopeModel soft = model(300), stiff = model(3000);
+    const Gas gas = fill(soft, 1.3);
+    SimulationOptions o;
+    o.integrator = Integrator::SymplecticEuler;
+    o.edge_damping = 0.0005;
+    const double soft_limit = Simulation(soft, gas, still_air(false), o).stability_limit();
+    const double stiff_limit = Simulation(stiff, gas, still_air(false), o).stability_limit();
+    o.dt = 0.8 * soft_limit;
+    for (Integrator in : {Integrator::SymplecticEuler, Integrator::ImplicitEuler}) {
+      o.integrator = in;
+      Simulation sim(stiff, gas, still_air(false), o);
+      long done = 0;
+      std::string detail;
+      const std::string status = go(sim, 2000, &done, &detail);
+      if (status == "ok") {
+        char b[160];
+        std::snprintf(b, sizeof b, "volume %.5g m^3 after %.3g s", sim.diagnostics().volume, sim.time());
+        detail = b;
+      }
+      report("stiff springs (10 x k) at 0.8 x the soft limit", in, 3000, o.dt, stiff_limit, done, status, detail);
+    }
+  }
+  {
+    // 3. A very soft envelope (100x softer), started from its own equilibrium, breathing: the
+    // gas, not the springs, now sets the stiffest mode, and the membrane's tension is low.
+    const EnvelopeModel env = model(3);
+    const Gas gas = fill(env, 1.3);
+    const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+    for (Integrator in : {Integrator::SymplecticEuler, Integrator::ImplicitEuler}) {
+      SimulationOptions o;
+      o.integrator = in;
+      o.edge_damping = 0.0005;
+      const double limit = Simulation(env, gas, still_air(false), o).stability_limit();
+      o.dt = in == Integrator::ImplicitEuler ? 2e-3 : 0.5 * limit;
+      Simulation sim(env, gas, still_air(false), o);
+      sim.set_state(1.01 * eq.X, Vertices::Zero(eq.X.rows(), 3));  // from its equilibrium, breathing
+      const long steps = static_cast<long>(std::ceil(0.6 / o.dt));
+      long done = 0;
+      std::string detail;
+      const std::string status = go(sim, steps, &done, &detail);
+      char b[200];
+      if (status == "ok") {
+        const Diagnostics d = sim.diagnostics();
+        std::snprintf(b, sizeof b, "after %.3g s: volume %.5g m^3 (static %.5g), max strain %.3g (static %.3g)", sim.time(), d.volume,
+                      eq.volume, d.max_strain, eq.max_stretch - 1.0);
+        detail = b;
+      }
+      report("very soft envelope (k = 3 N/m), fill 1.3 x", in, 3, o.dt, limit, done, status, detail);
+    }
+  }
+  {
+    // 4. A slack envelope pressurised at once: explicit integrators wrinkle it into a pop.
+    const EnvelopeModel env = model(300);
+    const Gas gas = fill(env, 1.3);
+    for (Integrator in : {Integrator::SymplecticEuler, Integrator::ImplicitEuler}) {
+      SimulationOptions o;
+      o.integrator = in;
+      o.edge_damping = 0.0005;
+      const double limit = Simulation(env, gas, still_air(false), o).stability_limit();
+      o.dt = in == Integrator::ImplicitEuler ? 2e-3 : 0.5 * limit;
+      Simulation sim(env, gas, still_air(false), o);
+      long done = 0;
+      std::string detail;
+      const std::string status = go(sim, in == Integrator::ImplicitEuler ? 300 : 20000, &done, &detail);
+      if (status == "ok") {
+        char b[160];
+        std::snprintf(b, sizeof b, "inflated to %.5g m^3 in %.3g s", sim.diagnostics().volume, sim.time());
+        detail = b;
+      }
+      report("slack rest shape, fill 1.3 x at once", in, 300, o.dt, limit, done, status, detail);
+    }
+  }
+  write_file_atomically((fs::path(dir) / "failures.csv").string(), csv);
+}
+
+}  // namespace balloon::cli

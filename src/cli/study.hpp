@@ -20,6 +20,10 @@ void study_drag_and_geometry(const std::string& dir, const std::string& meshes_d
 void study_mesh_types(const std::string& dir);
 
 /// Renders every chart in `dir` with gnuplot (pngcairo) from the CSVs there.
+/// Where each method fails: explicit Euler undamped, stiff springs at a soft envelope's dt, a very
+/// soft envelope, a slack envelope pressurised at once. Prints a table; writes DIR/failures.csv.
+void study_failures(const std::string& dir);
+
 void render_charts(const std::string& dir);
 
 }  // namespace balloon::cli

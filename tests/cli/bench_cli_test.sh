@@ -16,6 +16,15 @@ check png_signature bash -c "head -c 8 '$tmp/b/stability.png' | od -An -tx1 | gr
 check symplectic_limit_matches_estimate awk -F, '$2 == "symplectic_euler" { found = 1; if ($5 < 0.8 || $5 > 1.25) bad = 1 } END { exit !(found && !bad) }' "$tmp/b/stability.csv"
 check explicit_euler_below_symplectic awk -F, '$2 == "explicit_euler" { e = $5 } $2 == "symplectic_euler" { s = $5 } END { exit !(e < 0.5 * s) }' "$tmp/b/stability.csv"
 check implicit_converges awk -F, '$2 == "implicit_euler" && $7 == "ok" { n++; if ($6 > 1e-6) bad = 1 } END { exit !(n > 0 && !bad) }' "$tmp/b/integrators_inflation.csv"
+# Where methods fail: each case's outcome is the physics the README states, not a number copied.
+check failures_runs quiet "$balloon" bench failures --out "$tmp/f"
+row() { grep -F "$1" "$tmp/f/failures.csv" | grep -F ",$2,"; }
+check explicit_euler_undamped_fails bash -c "$(declare -f row); tmp='$tmp'; row 'undamped' explicit_euler | grep -Eq ',(popped|diverged),'"
+check symplectic_undamped_runs bash -c "$(declare -f row); tmp='$tmp'; row 'undamped' symplectic_euler | grep -q ',ok,'"
+check stiff_beyond_limit_diverges bash -c "$(declare -f row); tmp='$tmp'; row 'stiff springs' symplectic_euler | grep -q ',diverged,'"
+check stiff_implicit_runs bash -c "$(declare -f row); tmp='$tmp'; row 'stiff springs' implicit_euler | grep -q ',ok,'"
+check slack_explicit_pops bash -c "$(declare -f row); tmp='$tmp'; row 'slack rest shape' symplectic_euler | grep -q ',popped,'"
+check slack_implicit_inflates bash -c "$(declare -f row); tmp='$tmp'; row 'slack rest shape' implicit_euler | grep -q ',ok,'"
 check step_runs quiet "$balloon" bench step --level 2 --repeats 1
 check silhouette_runs quiet "$balloon" bench silhouette --level 2 --repeats 1
 exit $fail
