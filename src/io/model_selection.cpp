@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/geometry/silhouette.hpp"
+#include "balloon/geometry/subdivide.hpp"
 #include "balloon/io/runner.hpp"
 #include "balloon/physics/drag.hpp"
 
@@ -28,10 +30,52 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 /// Relative volume error of an icosphere of level L against its sphere: 0.55 · 4^−L.
 double mesh_error(int level) { return 0.55 * std::pow(4.0, -level); }
 
+/// The envelopes choose_model's pilots run on, each imported (and validated) once: keyed by
+/// mesh spec and subdivision count (mass and material are the scene's, the same for all).
+class EnvelopeCache {
+ public:
+  const EnvelopeModel& of(const Scene& s) {
+    const std::string key = s.mesh + "|" + std::to_string(s.subdivide);
+    auto it = envelopes_.find(key);
+    if (it != envelopes_.end()) return it->second;
+    auto base = meshes_.find(s.mesh);
+    if (base == meshes_.end()) {
+      Scene plain = s;
+      plain.subdivide = 0;
+      base = meshes_.emplace(s.mesh, scene_mesh(plain)).first;
+    }
+    TriMesh m = base->second;
+    for (int k = 0; k < s.subdivide; ++k) m = subdivide_midpoint(m);
+    return envelopes_.emplace(key, make_envelope(std::move(m), s.envelope_mass, s.material)).first->second;
+  }
+
+ private:
+  std::map<std::string, TriMesh> meshes_;
+  std::map<std::string, EnvelopeModel> envelopes_;
+};
+
+/// Runs `scene` on `env` and samples it every `every` seconds until its duration or its pop.
+std::vector<SeriesSample> sample_run(const Scene& scene, const EnvelopeModel& env, double every) {
+  Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
+  std::vector<SeriesSample> out;
+  auto sample = [&] {
+    const Diagnostics d = sim.diagnostics();
+    out.push_back({d.time, d.volume, d.gauge, d.centroid});
+  };
+  sample();
+  const long samples = static_cast<long>(std::floor(scene.duration / every + 1e-9));
+  for (long k = 1; k <= samples; ++k) {
+    const double t = static_cast<double>(k) * every;
+    while (sim.time() < t - 1e-9 * every && !sim.popped()) sim.step();
+    if (sim.popped()) break;
+    sample();
+  }
+  return out;
+}
+
 /// Median wall time of one step of `scene` over its first steps, s. Throws SolverDiverged as the
 /// simulation does.
-double time_per_step(const Scene& scene, int steps) {
-  const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
+double time_per_step(const Scene& scene, const EnvelopeModel& env, int steps) {
   Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
   std::vector<double> t;
   for (int s = 0; s < steps && !sim.popped(); ++s) {
@@ -44,8 +88,7 @@ double time_per_step(const Scene& scene, int steps) {
 }
 
 /// 2/ω_max of the scene's envelope at rest, s (0 when it cannot be estimated).
-double stability_limit_of(const Scene& scene) {
-  const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
+double stability_limit_of(const Scene& scene, const EnvelopeModel& env) {
   Scene probe = scene;
   probe.solver.dt = 1.0;  // any valid dt: only the state matters
   return Simulation(env, scene_gas(probe, env), probe.environment, probe.solver, probe.position).stability_limit();
@@ -80,27 +123,14 @@ double series_difference(const std::vector<SeriesSample>& a, const std::vector<S
 
 std::vector<SeriesSample> sample_run(const Scene& scene, double every) {
   const EnvelopeModel env = make_envelope(scene_mesh(scene), scene.envelope_mass, scene.material);
-  Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
-  std::vector<SeriesSample> out;
-  auto sample = [&] {
-    const Diagnostics d = sim.diagnostics();
-    out.push_back({d.time, d.volume, d.gauge, d.centroid});
-  };
-  sample();
-  const long samples = static_cast<long>(std::floor(scene.duration / every + 1e-9));
-  for (long k = 1; k <= samples; ++k) {
-    const double t = static_cast<double>(k) * every;
-    while (sim.time() < t - 1e-9 * every && !sim.popped()) sim.step();
-    if (sim.popped()) break;
-    sample();
-  }
-  return out;
+  return sample_run(scene, env, every);
 }
 
 Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   if (!(tol > 0 && tol < 1))
     throw InvalidInput("the tolerance must lie between 0 and 1 (a relative error, e.g. 0.01 for 1%), got " + fmt("%g", tol));
   const auto t0 = Clock::now();
+  EnvelopeCache cache;
   ModelChoice c;
   c.tolerance = tol;
   const double share = tol / 3.0;
@@ -128,7 +158,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     // icosphere fit carried over by edge length: level L has mean edge h = 1.2 R 2^−L, so
     // e = 0.55 · 4^−L = 0.376 (h / R)², with R = sqrt(A / 4π) the radius of the envelope's area
     // (for a flat foil the volume's radius would be far too small); each subdivision halves h.
-    const TriMesh m0 = scene_mesh(s);
+    const TriMesh& m0 = cache.of(s).rest;
     const double h = m0.rest_lengths().mean();
     const double R = std::sqrt(surface_area(m0.V(), m0.F()) / (4.0 * 3.14159265358979323846));
     const double err0 = 0.376 * (h / R) * (h / R);
@@ -143,7 +173,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
                         extra, h / R, err0, c.predicted_mesh_error);
     c.mesh_reason.insert(c.mesh_reason.find("; the rest"), fmt(" (share %.2g)", share));
   }
-  const EnvelopeModel env = make_envelope(scene_mesh(s), s.envelope_mass, s.material);
+  const EnvelopeModel& env = cache.of(s);
 
   // 2. The drag area, by the rest shape: sphere, else projection, else silhouette.
   {
@@ -193,9 +223,9 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   for (int attempt = 0;; ++attempt) {
     try {
       pilot.solver.dt = dt0;
-      coarse = sample_run(pilot, dt0);
+      coarse = sample_run(pilot, cache.of(pilot), dt0);
       pilot.solver.dt = dt0 / 2;
-      half = sample_run(pilot, dt0);
+      half = sample_run(pilot, cache.of(pilot), dt0);
       break;
     } catch (const SolverDiverged&) {
       if (attempt >= 6) throw;
@@ -218,7 +248,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   for (int attempt = 0;; ++attempt) {
     implicit_scene.solver.dt = dt_implicit;
     try {
-      implicit_step_cost = time_per_step(implicit_scene, 5);
+      implicit_step_cost = time_per_step(implicit_scene, cache.of(implicit_scene), 5);
       break;
     } catch (const SolverDiverged&) {
       if (attempt >= 6) throw;
@@ -230,10 +260,10 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   // Symplectic Euler at half the stability limit: piloted too (a slack envelope under sudden
   // load wrinkles and pops under explicit integrators), against the finer implicit pilot.
   std::string explicit_problem;
-  auto symplectic = [&explicit_problem](Scene sc) {
+  auto symplectic = [&explicit_problem, &cache](Scene sc) {
     sc.solver.integrator = Integrator::SymplecticEuler;
     sc.solver.substeps = 1;
-    const double limit = stability_limit_of(sc);
+    const double limit = stability_limit_of(sc, cache.of(sc));
     if (!(limit > 0) && explicit_problem.empty()) explicit_problem = "has no stability limit estimate for this envelope";
     sc.solver.dt = limit > 0 ? 0.5 * limit : 1.0;
     return sc;
@@ -243,7 +273,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     const Scene sp = symplectic(pilot);
     std::vector<SeriesSample> run;
     try {
-      if (explicit_problem.empty()) run = sample_run(sp, dt0);
+      if (explicit_problem.empty()) run = sample_run(sp, cache.of(sp), dt0);
     } catch (const SolverDiverged&) {
       explicit_problem = "diverged in the pilot";
     }
@@ -257,7 +287,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   double explicit_cost = 0;
   if (explicit_problem.empty()) {
     try {
-      explicit_cost = time_per_step(explicit_scene, 20) * (s.duration / explicit_scene.solver.dt);
+      explicit_cost = time_per_step(explicit_scene, cache.of(explicit_scene), 20) * (s.duration / explicit_scene.solver.dt);
     } catch (const SolverDiverged&) {
       explicit_problem = "diverged on the chosen mesh";
     }

@@ -87,20 +87,6 @@ void volume_hessian_times(const Faces& F, const Vertices& X, const Vertices& P, 
   }
 }
 
-void edge_damping_forces(const Edges& E, double c, const Vertices& X, const Vertices& Vel,
-                         Vertices& out) {
-  if (c == 0.0) return;
-  for (Eigen::Index e = 0; e < E.rows(); ++e) {
-    const int i = E(e, 0), j = E(e, 1);
-    const Eigen::RowVector3d d = X.row(j) - X.row(i);
-    const Eigen::RowVector3d u = d / d.norm();
-    const double rate = (Vel.row(i) - Vel.row(j)).dot(u);
-    const Eigen::RowVector3d f = (c * rate) * u;
-    out.row(i) -= f;
-    out.row(j) += f;
-  }
-}
-
 double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
                              Eigen::Index begin, Eigen::Index end, Vertices& GV) {
   const double* x = X.data();
@@ -127,11 +113,39 @@ double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vec
 }
 
 
-double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV) {
-  GV.setZero(X.rows(), 3);
-  const Eigen::Vector3d ref = X.rows() ? Eigen::Vector3d(X.colwise().mean().transpose()) : Eigen::Vector3d::Zero();
-  return volume_gradient_range(F, X, ref, 0, F.rows(), GV) / 6.0;
-}
+namespace {
+/// The survey of a run of edges, one edge at a time (shared by both edge passes).
+struct SurveyAccumulator {
+  const double* rest;
+  const double* k;
+  const double* before;  // lengths of the previous pass, or null
+  double energy = 0, best = 0, jump_best = 0;
+  Eigen::Index best_e = -1, jump_e = -1;
+
+  void add(Eigen::Index e, double L) {
+    const double d = L - rest[e];
+    energy += 0.5 * k[e] * d * d;
+    // L / L0 > best without a division per edge (L0 > 0); divide only at a new maximum
+    if (L > best * rest[e]) {
+      best = L / rest[e];
+      best_e = e;
+    }
+    if (before && std::abs(L - before[e]) > jump_best * rest[e]) {
+      jump_best = std::abs(L - before[e]) / rest[e];
+      jump_e = e;
+    }
+  }
+  EdgeSurvey result() const {
+    EdgeSurvey s;
+    s.spring_energy = energy;
+    s.max_stretch = best;
+    s.max_stretch_edge = static_cast<int>(best_e);
+    s.max_jump = jump_best;
+    s.max_jump_edge = static_cast<int>(jump_e);
+    return s;
+  }
+};
+}  // namespace
 
 void merge_survey(EdgeSurvey& into, const EdgeSurvey& later) {
   into.spring_energy += later.spring_energy;
@@ -154,8 +168,7 @@ EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, co
   const double* r = rest.data();
   const double* kk = k.data();
   double* f = out.data();
-  double energy = 0, best = 0, jump_best = 0;
-  Eigen::Index best_e = -1, jump_e = -1;
+  SurveyAccumulator survey{r, kk, before};
   for (Eigen::Index e = begin; e < end; ++e) {
     const int i = ed[2 * e], j = ed[2 * e + 1];
     const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
@@ -164,73 +177,36 @@ EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, co
     const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
     // stretching rate (v_j − v_i)·ê; damping opposes it
     const double rate = (v[3 * j] - v[3 * i]) * ux + (v[3 * j + 1] - v[3 * i + 1]) * uy + (v[3 * j + 2] - v[3 * i + 2]) * uz;
-    const double d = L - r[e];
-    const double s = kk[e] * d + c * rate;
+    const double s = kk[e] * (L - r[e]) + c * rate;
     f[3 * i] += s * ux;
     f[3 * i + 1] += s * uy;
     f[3 * i + 2] += s * uz;
     f[3 * j] -= s * ux;
     f[3 * j + 1] -= s * uy;
     f[3 * j + 2] -= s * uz;
-    energy += 0.5 * kk[e] * d * d;
-    // L / L0 > best without a division per edge (L0 > 0); divide only at a new maximum
-    if (L > best * r[e]) {
-      best = L / r[e];
-      best_e = e;
-    }
-    if (before && std::abs(L - before[e]) > jump_best * r[e]) {
-      jump_best = std::abs(L - before[e]) / r[e];
-      jump_e = e;
-    }
+    survey.add(e, L);
     lengths[e] = L;
   }
-  EdgeSurvey s;
-  s.spring_energy = energy;
-  s.max_stretch = best;
-  s.max_stretch_edge = static_cast<int>(best_e);
-  s.max_jump = jump_best;
-  s.max_jump_edge = static_cast<int>(jump_e);
-  return s;
+  return survey.result();
 }
 
 EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                         const Vertices& X, Eigen::VectorXd& lengths) {
-  EdgeSurvey s;
   const bool have_before = lengths.size() == E.rows();
   if (!have_before) lengths.resize(E.rows());
   const int* ed = E.data();
   const double* x = X.data();
-  const double* r = rest.data();
-  const double* kk = k.data();
   double* len = lengths.data();
-  double energy = 0, best = 0, jump_best = 0;
-  Eigen::Index best_e = -1, jump_e = -1;
+  // before[e] is read before len[e] is overwritten, so one array serves both
+  SurveyAccumulator survey{rest.data(), k.data(), have_before ? len : nullptr};
   for (Eigen::Index e = 0; e < E.rows(); ++e) {
     const int i = ed[2 * e], j = ed[2 * e + 1];
     const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
     const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double d = L - r[e];
-    energy += 0.5 * kk[e] * d * d;
-    const double stretch = L / r[e];
-    if (stretch > best) {
-      best = stretch;
-      best_e = e;
-    }
-    if (have_before) {
-      const double jump = std::abs(L - len[e]) / r[e];
-      if (jump > jump_best) {
-        jump_best = jump;
-        jump_e = e;
-      }
-    }
+    survey.add(e, L);
     len[e] = L;
   }
-  s.spring_energy = energy;
-  s.max_stretch = best;
-  s.max_stretch_edge = static_cast<int>(best_e);
-  s.max_jump = jump_best;
-  s.max_jump_edge = static_cast<int>(jump_e);
-  return s;
+  return survey.result();
 }
 
 Eigen::VectorXd spring_force_sums(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,

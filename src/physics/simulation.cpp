@@ -506,6 +506,7 @@ void Simulation::fused_substep(double h) {
           s.probe += xx[q] + vel[q];
           v2 += vel[q] * vel[q];
           s.mv(k) += m[i] * vel[q];
+          s.wv(k) += w[i] * vel[q];
         }
         s.mv2 += m[i] * v2;
         s.mass += m[i];
@@ -519,7 +520,7 @@ void Simulation::fused_substep(double h) {
     total.mv2 = after.mv2;
     total.mv = after.mv;
     total.mass = after.mass;
-    fused_velocity_ = Vel_.transpose() * env_.weight;
+    fused_velocity_ = after.wv;
     fused_state_ = -1;  // the chunk forces were consumed; the next prime recomputes them
   }
   fused_finite_ = std::isfinite(total.probe);

@@ -36,15 +36,6 @@ void volume_gradient(const Faces& F, const Vertices& X, Vertices& GV);
 void volume_hessian_times(const Faces& F, const Vertices& X, const Vertices& P, double scale,
                           Vertices& out);
 
-/// Accumulates edge damping −c ((v_i − v_j)·ê) ê on i and the opposite on j (damps stretching
-/// rates, not rigid motion).
-void edge_damping_forces(const Edges& E, double c, const Vertices& X, const Vertices& Vel,
-                         Vertices& out);
-
-/// Enclosed volume (relative to the vertex centroid) and its gradient ∇V (overwritten, #V by 3)
-/// in one pass over the faces.
-double volume_and_gradient(const Faces& F, const Vertices& X, Vertices& GV);
-
 /// What one pass over the edges says about a state: spring energy, the largest L/L0 and where,
 /// and the largest |L − L_before| / L0 against the lengths of the previous pass (`lengths`, #E,
 /// updated in place; pass an empty vector the first time).
