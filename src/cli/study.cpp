@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <set>
 #include <string>
@@ -471,55 +472,47 @@ void study_failures(const std::string& dir) {
       report("stiff springs (10 x k) at 0.8 x the soft limit", in, 3000, o.dt, stiff_limit, done, status, detail);
     }
   }
+  // Symplectic Euler at half its stability limit against implicit Euler at 2 ms, for `duration`.
+  auto both = [&](const char* name, double k, const EnvelopeModel& env, const Gas& gas, const Vertices* start, double duration,
+                  const std::function<std::string(const Simulation&)>& ok_detail) {
+    for (Integrator in : {Integrator::SymplecticEuler, Integrator::ImplicitEuler}) {
+      SimulationOptions o;
+      o.integrator = in;
+      o.edge_damping = 0.0005;
+      const double limit = Simulation(env, gas, still_air(false), o).stability_limit();
+      o.dt = in == Integrator::ImplicitEuler ? 2e-3 : 0.5 * limit;
+      Simulation sim(env, gas, still_air(false), o);
+      if (start) sim.set_state(*start, Vertices::Zero(start->rows(), 3));
+      long done = 0;
+      std::string detail;
+      const std::string status = go(sim, static_cast<long>(std::ceil(duration / o.dt)), &done, &detail);
+      if (status == "ok") detail = ok_detail(sim);
+      report(name, in, k, o.dt, limit, done, status, detail);
+    }
+  };
   {
     // 3. A very soft envelope (100x softer), started from its own equilibrium, breathing: the
     // gas, not the springs, now sets the stiffest mode, and the membrane's tension is low.
     const EnvelopeModel env = model(3);
     const Gas gas = fill(env, 1.3);
     const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
-    for (Integrator in : {Integrator::SymplecticEuler, Integrator::ImplicitEuler}) {
-      SimulationOptions o;
-      o.integrator = in;
-      o.edge_damping = 0.0005;
-      const double limit = Simulation(env, gas, still_air(false), o).stability_limit();
-      o.dt = in == Integrator::ImplicitEuler ? 2e-3 : 0.5 * limit;
-      Simulation sim(env, gas, still_air(false), o);
-      sim.set_state(1.01 * eq.X, Vertices::Zero(eq.X.rows(), 3));  // from its equilibrium, breathing
-      const long steps = static_cast<long>(std::ceil(0.6 / o.dt));
-      long done = 0;
-      std::string detail;
-      const std::string status = go(sim, steps, &done, &detail);
+    const Vertices start = 1.01 * eq.X;
+    both("very soft envelope (k = 3 N/m), fill 1.3 x", 3, env, gas, &start, 0.6, [&eq](const Simulation& sim) {
+      const Diagnostics d = sim.diagnostics();
       char b[200];
-      if (status == "ok") {
-        const Diagnostics d = sim.diagnostics();
-        std::snprintf(b, sizeof b, "after %.3g s: volume %.5g m^3 (static %.5g), max strain %.3g (static %.3g)", sim.time(), d.volume,
-                      eq.volume, d.max_strain, eq.max_stretch - 1.0);
-        detail = b;
-      }
-      report("very soft envelope (k = 3 N/m), fill 1.3 x", in, 3, o.dt, limit, done, status, detail);
-    }
+      std::snprintf(b, sizeof b, "after %.3g s: volume %.5g m^3 (static %.5g), max strain %.3g (static %.3g)", sim.time(), d.volume,
+                    eq.volume, d.max_strain, eq.max_stretch - 1.0);
+      return std::string(b);
+    });
   }
   {
     // 4. A slack envelope pressurised at once: explicit integrators wrinkle it into a pop.
     const EnvelopeModel env = model(300);
-    const Gas gas = fill(env, 1.3);
-    for (Integrator in : {Integrator::SymplecticEuler, Integrator::ImplicitEuler}) {
-      SimulationOptions o;
-      o.integrator = in;
-      o.edge_damping = 0.0005;
-      const double limit = Simulation(env, gas, still_air(false), o).stability_limit();
-      o.dt = in == Integrator::ImplicitEuler ? 2e-3 : 0.5 * limit;
-      Simulation sim(env, gas, still_air(false), o);
-      long done = 0;
-      std::string detail;
-      const std::string status = go(sim, in == Integrator::ImplicitEuler ? 300 : 20000, &done, &detail);
-      if (status == "ok") {
-        char b[160];
-        std::snprintf(b, sizeof b, "inflated to %.5g m^3 in %.3g s", sim.diagnostics().volume, sim.time());
-        detail = b;
-      }
-      report("slack rest shape, fill 1.3 x at once", in, 300, o.dt, limit, done, status, detail);
-    }
+    both("slack rest shape, fill 1.3 x at once", 300, env, fill(env, 1.3), nullptr, 0.6, [](const Simulation& sim) {
+      char b[160];
+      std::snprintf(b, sizeof b, "inflated to %.5g m^3 in %.3g s", sim.diagnostics().volume, sim.time());
+      return std::string(b);
+    });
   }
   write_file_atomically((fs::path(dir) / "failures.csv").string(), csv);
 }
