@@ -105,7 +105,9 @@ target_link_libraries(balloon_physics PUBLIC balloon_geometry)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(balloon_physics PRIVATE OpenMP::OpenMP_CXX)
 endif()
-target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS})
+# No errno from sqrt (nothing reads it): the square roots in the hot loops inline and vectorise
+# without a branch to the library call. Results are unchanged (sqrt is exact either way).
+target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS} -fno-math-errno)
 
 # --- the balloon command -------------------------------------------------------------------------
 add_executable(balloon

@@ -75,16 +75,43 @@ void volume_gradient(const Faces& F, const Vertices& X, Vertices& GV) {
 
 void volume_hessian_times(const Faces& F, const Vertices& X, const Vertices& P, double scale,
                           Vertices& out) {
-  // g(a, b, c) = (1/6)(b − a) × (c − a) for every corner; its directional derivative along P.
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
-    const Eigen::RowVector3d ab = X.row(b) - X.row(a), ac = X.row(c) - X.row(a);
-    const Eigen::RowVector3d dab = P.row(b) - P.row(a), dac = P.row(c) - P.row(a);
-    const Eigen::RowVector3d dn = (scale / 6.0) * (dab.cross(ac) + ab.cross(dac));
-    out.row(a) += dn;
-    out.row(b) += dn;
-    out.row(c) += dn;
+  // g(a, b, c) = (1/6)(b − a) × (c − a) for every corner; its directional derivative along P,
+  // (1/6)(Δ(b − a) × (c − a) + (b − a) × Δ(c − a)), added to all three corners.
+  const double* x = X.data();
+  const double* p = P.data();
+  const int* f = F.data();
+  double* o = out.data();
+  const double s6 = scale / 6.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const int a = f[3 * t], b = f[3 * t + 1], c = f[3 * t + 2];
+    const double ux = x[3 * b] - x[3 * a], uy = x[3 * b + 1] - x[3 * a + 1], uz = x[3 * b + 2] - x[3 * a + 2];
+    const double vx = x[3 * c] - x[3 * a], vy = x[3 * c + 1] - x[3 * a + 1], vz = x[3 * c + 2] - x[3 * a + 2];
+    const double dux = p[3 * b] - p[3 * a], duy = p[3 * b + 1] - p[3 * a + 1], duz = p[3 * b + 2] - p[3 * a + 2];
+    const double dvx = p[3 * c] - p[3 * a], dvy = p[3 * c + 1] - p[3 * a + 1], dvz = p[3 * c + 2] - p[3 * a + 2];
+    const double nx = s6 * ((duy * vz - duz * vy) + (uy * dvz - uz * dvy));
+    const double ny = s6 * ((duz * vx - dux * vz) + (uz * dvx - ux * dvz));
+    const double nz = s6 * ((dux * vy - duy * vx) + (ux * dvy - uy * dvx));
+    o[3 * a] += nx; o[3 * a + 1] += ny; o[3 * a + 2] += nz;
+    o[3 * b] += nx; o[3 * b + 1] += ny; o[3 * b + 2] += nz;
+    o[3 * c] += nx; o[3 * c + 1] += ny; o[3 * c + 2] += nz;
   }
+}
+
+void volume_hessian_edge_vectors(const TriMesh& mesh, const Vertices& X, double scale, Vertices& W) {
+  const Faces& F = mesh.F();
+  const Faces& FE = mesh.face_edges();
+  const Edges& E = mesh.edges();
+  W.setZero(E.rows(), 3);
+  const double* x = X.data();
+  double* w = W.data();
+  const double s6 = scale / 6.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int e = FE(f, c);  // the edge from corner c to corner c + 1; corner c + 2 is opposite
+      const int opposite = F(f, (c + 2) % 3);
+      const double sign = F(f, c) == E(e, 0) ? -s6 : s6;
+      for (int d = 0; d < 3; ++d) w[3 * e + d] += sign * x[3 * opposite + d];
+    }
 }
 
 double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
@@ -206,6 +233,13 @@ EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen
     survey.add(e, L);
     len[e] = L;
   }
+  return survey.result();
+}
+
+EdgeSurvey survey_lengths(const Eigen::VectorXd& rest, const Eigen::VectorXd& k, const double* lengths,
+                          const double* before) {
+  SurveyAccumulator survey{rest.data(), k.data(), before};
+  for (Eigen::Index e = 0; e < rest.size(); ++e) survey.add(e, lengths[e]);
   return survey.result();
 }
 

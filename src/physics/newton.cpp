@@ -10,7 +10,13 @@ using Vec = Eigen::Map<Eigen::VectorXd>;
 
 Vec flat(Vertices& X) { return Vec(X.data(), X.size()); }
 
-double max_row_norm(const Vertices& G) { return G.rows() ? G.rowwise().norm().maxCoeff() : 0.0; }
+double max_row_norm(const Vertices& G) {  // max_i |G_i|, one square root
+  const double* g = G.data();
+  double best = 0;
+  for (Eigen::Index i = 0; i < G.rows(); ++i)
+    best = std::max(best, g[3 * i] * g[3 * i] + g[3 * i + 1] * g[3 * i + 1] + g[3 * i + 2] * g[3 * i + 2]);
+  return std::sqrt(best);
+}
 
 void remove_mean(Vertices& P) { P.rowwise() -= P.colwise().mean(); }
 

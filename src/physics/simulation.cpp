@@ -1,12 +1,14 @@
 #include "balloon/physics/simulation.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
@@ -45,81 +47,106 @@ class ImplicitObjective final : public Objective {
     mh2_ = mass / (h * h);
     const Edges& E = env.rest.edges();
     un_.resize(E.rows(), 3);
-    if (c_edge > 0)
-      for (Eigen::Index e = 0; e < E.rows(); ++e) un_.row(e) = (x_n.row(E(e, 1)) - x_n.row(E(e, 0))).normalized();
+    if (c_edge > 0) {
+      // three loops, so the square roots and divisions run without gathers in the way
+      const int* ed = E.data();
+      const double* x = x_n.data();
+      double* u = un_.data();
+      inv_.resize(E.rows());
+      double* inv = inv_.data();
+      for (Eigen::Index e = 0; e < E.rows(); ++e) {
+        const int i = ed[2 * e], j = ed[2 * e + 1];
+        for (int c = 0; c < 3; ++c) u[3 * e + c] = x[3 * j + c] - x[3 * i + c];
+        inv[e] = u[3 * e] * u[3 * e] + u[3 * e + 1] * u[3 * e + 1] + u[3 * e + 2] * u[3 * e + 2];
+      }
+      for (Eigen::Index e = 0; e < E.rows(); ++e) inv[e] = 1.0 / std::sqrt(inv[e]);
+      for (Eigen::Index e = 0; e < E.rows(); ++e)
+        for (int c = 0; c < 3; ++c) u[3 * e + c] *= inv[e];
+    }
     ref_ = x_n.colwise().mean().transpose();
+    last_x_ = nullptr;
   }
 
   double value(const Vertices& X) override { return gradient(X, scratch_); }
 
   double gradient(const Vertices& X, Vertices& G) override {
-    const Edges& E = env_->rest.edges();
-    const Eigen::VectorXd& rest = env_->rest.rest_lengths();
-    const Eigen::VectorXd& k = env_->stiffness;
-    const Vertices& xn = *xn_;
-    G.setZero(X.rows(), 3);
-    double energy = 0;
-    for (Eigen::Index e = 0; e < E.rows(); ++e) {
-      const int i = E(e, 0), j = E(e, 1);
-      const Eigen::RowVector3d d = X.row(j) - X.row(i);
-      const double L = d.norm();
-      const double s = L - rest(e);
-      energy += 0.5 * k(e) * s * s;
-      Eigen::RowVector3d g = (k(e) * s / L) * d;  // ∂U/∂x_j = k (L − L0) ê
-      if (c_h_ > 0) {
-        // damping: ∂/∂x_j of (c / 2h) (ê_n·(Δx_j − Δx_i))², Δx = x − x_n
-        const double q = un_.row(e).dot((X.row(j) - xn.row(j)) - (X.row(i) - xn.row(i)));
-        energy += 0.5 * c_h_ * q * q;
-        g += (c_h_ * q) * un_.row(e);
-      }
-      G.row(j) += g;
-      G.row(i) -= g;
-    }
+    const Eigen::Index n = X.rows(), m = env_->rest.edges().rows();
+    G.setZero(n, 3);
+    lengths_.resize(m);
+    double energy = c_h_ > 0 ? edge_gradient<true>(X, G) : edge_gradient<false>(X, G);
+    double gauge = 0;
+    have_volume_ = gas_ != nullptr;
     if (gas_) {
-      grad_volume_.setZero(X.rows(), 3);
-      const double V = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_volume_) / 6.0;
-      energy += gas_->energy(V) + p_amb_ * V;
-      G -= (gas_->pressure(V) - p_amb_) * grad_volume_;  // ∂U/∂x = −(p − p_amb) ∇V
+      grad_volume_.setZero(n, 3);
+      volume_ = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_volume_) / 6.0;
+      energy += gas_->energy(volume_) + p_amb_ * volume_;
+      gauge = gas_->pressure(volume_) - p_amb_;  // ∂U/∂x = −(p − p_amb) ∇V
     }
-    const Vertices& xt = *xt_;
-    for (Eigen::Index i = 0; i < X.rows(); ++i) {
-      const Eigen::RowVector3d d = X.row(i) - xt.row(i);
-      energy += 0.5 * mh2_(i) * d.squaredNorm();
-      G.row(i) += mh2_(i) * d;
+    const double* x = X.data();
+    const double* xt = xt_->data();
+    const double* gv = gas_ ? grad_volume_.data() : nullptr;
+    const double* mh2 = mh2_.data();
+    double* g = G.data();
+    double inertia = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        const double d = x[q] - xt[q];
+        d2 += d * d;
+        g[q] += mh2[i] * d - (gv ? gauge * gv[q] : 0.0);
+      }
+      inertia += mh2[i] * d2;
     }
-    return energy;
+    last_x_ = X.data();
+    return energy + 0.5 * inertia;
   }
 
   void linearize(const Vertices& X) override {
     const Edges& E = env_->rest.edges();
     const Eigen::VectorXd& rest = env_->rest.rest_lengths();
-    const Eigen::VectorXd& k = env_->stiffness;
-    const Eigen::Index n = X.rows();
+    const Eigen::Index n = X.rows(), m = E.rows();
     // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
     // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken.
     // Newton's convergence test is on the true gradient, so only the iteration count can change
     // (level 5 at dt 1/240: 12% less time per step for 8% more Newton iterations).
-    if (Xl_.rows() == n && (X - Xl_).cwiseAbs().maxCoeff() <= 1e-3 * rest.minCoeff()) return;
+    if (Xl_.rows() == n) {
+      const double limit = 1e-3 * min_rest_;
+      const double* x = X.data();
+      const double* xl = Xl_.data();
+      bool close = true;
+      for (Eigen::Index q = 0; q < 3 * n && close; ++q) close = std::abs(x[q] - xl[q]) <= limit;
+      if (close) return;
+    }
+    min_rest_ = rest.minCoeff();
     Xl_ = X;
-    u_.resize(E.rows(), 3);
-    lateral_.resize(E.rows());
+    u_.resize(m, 3);
+    lateral_.resize(m);
+    along_.resize(m);
     blocks_.setZero(n, 9);
+    const int* ed = E.data();
+    const double* x = X.data();
+    const double* kk = env_->stiffness.data();
+    const double* r = rest.data();
+    const double* un = un_.data();
+    double* u = u_.data();
     double* blk = blocks_.data();
-    for (Eigen::Index e = 0; e < E.rows(); ++e) {
-      const int i = E(e, 0), j = E(e, 1);
-      const Eigen::RowVector3d d = X.row(j) - X.row(i);
-      const double L = d.norm();
-      const Eigen::RowVector3d u = d / L;
-      u_.row(e) = u;
-      lateral_(e) = k(e) * (1.0 - rest(e) / L);
+    for (Eigen::Index e = 0; e < m; ++e) {
+      const int i = ed[2 * e], j = ed[2 * e + 1];
+      const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+      const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double ue[3] = {dx / L, dy / L, dz / L};
+      for (int c = 0; c < 3; ++c) u[3 * e + c] = ue[c];
+      lateral_(e) = kk[e] * (1.0 - r[e] / L);
+      along_(e) = kk[e] - lateral_(e);
       // preconditioner block: k ê êᵀ + max(k (1 − L0/L), 0) (I − ê êᵀ) + (c/h) ê_n ê_nᵀ
-      const double lat = std::max(lateral_(e), 0.0), along = k(e) - lat;
+      const double lat = std::max(lateral_(e), 0.0), a = kk[e] - lat;
       double B[9];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) B[3 * r + c] = along * u(r) * u(c) + (r == c ? lat : 0.0);
+      for (int rr = 0; rr < 3; ++rr)
+        for (int c = 0; c < 3; ++c) B[3 * rr + c] = a * ue[rr] * ue[c] + (rr == c ? lat : 0.0);
       if (c_h_ > 0)
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) B[3 * r + c] += c_h_ * un_(e, r) * un_(e, c);
+        for (int rr = 0; rr < 3; ++rr)
+          for (int c = 0; c < 3; ++c) B[3 * rr + c] += c_h_ * un[3 * e + rr] * un[3 * e + c];
       for (int q = 0; q < 9; ++q) {
         blk[9 * i + q] += B[q];
         blk[9 * j + q] += B[q];
@@ -130,6 +157,8 @@ class ImplicitObjective final : public Objective {
       const double V = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_lin_) / 6.0;
       gauge_ = gas_->pressure(V) - p_amb_;
       dp_dv_ = gas_->dpressure_dvolume(V);
+      // −(p − p_amb) ∇²V in edge blocks: wv_e × p_j on i and −wv_e × p_i on j.
+      volume_hessian_edge_vectors(env_->rest, X, -gauge_, wv_);
     }
     inverse_blocks_.resize(n, 9);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -141,29 +170,27 @@ class ImplicitObjective final : public Objective {
   }
 
   void hessian_times(const Vertices& P, Vertices& out) override {
-    const Edges& E = env_->rest.edges();
-    const Eigen::VectorXd& k = env_->stiffness;
-    out.setZero(P.rows(), 3);
-    for (Eigen::Index e = 0; e < E.rows(); ++e) {
-      const int i = E(e, 0), j = E(e, 1);
-      const Eigen::RowVector3d dp = P.row(j) - P.row(i);
-      const Eigen::RowVector3d u = u_.row(e);
-      const double along = u.dot(dp);
-      // H_e dp = k (ê·dp) ê + k (1 − L0/L)(dp − (ê·dp) ê) + (c/h)(ê_n·dp) ê_n
-      Eigen::RowVector3d hv = (k(e) - lateral_(e)) * along * u + lateral_(e) * dp;
-      if (c_h_ > 0) hv += (c_h_ * un_.row(e).dot(dp)) * un_.row(e);
-      out.row(j) += hv;
-      out.row(i) -= hv;
-    }
+    const Eigen::Index n = P.rows();
+    out.resize(n, 3);
+    const double* p = P.data();
+    const double* mh2 = mh2_.data();
+    double* o = out.data();
+    // the mass term M/h² P starts the sum; the gas term's ∇Vᵀ P is taken on the way
+    const double* gl = gas_ ? grad_lin_.data() : nullptr;
     double gp = 0;
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        o[q] = mh2[i] * p[q];
+        if (gl) gp += gl[q] * p[q];
+      }
+    // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V: the second term in
+    // the edge pass, the first (rank one) after it.
+    if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, out) : edge_hessian_times<true, false>(P, out);
+    else gas_ ? edge_hessian_times<false, true>(P, out) : edge_hessian_times<false, false>(P, out);
     if (gas_) {
-      // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V.
-      volume_hessian_times(env_->rest.F(), Xl_, P, -gauge_, out);
-      gp = (grad_lin_.array() * P.array()).sum();
-    }
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      out.row(i) += mh2_(i) * P.row(i);
-      if (gas_) out.row(i) -= (dp_dv_ * gp) * grad_lin_.row(i);
+      const double s = dp_dv_ * gp;
+      for (Eigen::Index q = 0; q < 3 * n; ++q) o[q] -= s * gl[q];
     }
   }
 
@@ -175,21 +202,123 @@ class ImplicitObjective final : public Objective {
   }
   bool has_preconditioner() const override { return true; }
   void precondition(const Vertices& r, Vertices& z) override {
-    z.resize(r.rows(), 3);
-    for (Eigen::Index i = 0; i < r.rows(); ++i)
-      z.row(i) = r.row(i) * Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()).transpose();
+    const Eigen::Index n = r.rows();
+    z.resize(n, 3);
+    const double* rr = r.data();
+    const double* b = inverse_blocks_.data();
+    double* zz = z.data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double* B = b + 9 * i;
+      const double r0 = rr[3 * i], r1 = rr[3 * i + 1], r2 = rr[3 * i + 2];
+      zz[3 * i] = B[0] * r0 + B[1] * r1 + B[2] * r2;
+      zz[3 * i + 1] = B[3] * r0 + B[4] * r1 + B[5] * r2;
+      zz[3 * i + 2] = B[6] * r0 + B[7] * r1 + B[8] * r2;
+    }
   }
 
+  /// True when the last gradient() was taken at X's storage: its edge lengths (#E) and, with
+  /// gas, enclosed volume then belong to X (Newton's last evaluation is at the point it returns).
+  bool evaluated_at(const Vertices& X) const { return last_x_ != nullptr && last_x_ == X.data(); }
+  Eigen::VectorXd& lengths() { return lengths_; }
+  bool have_volume() const { return have_volume_; }
+  double volume() const { return volume_; }
+
  private:
+  /// Springs and edge damping: adds their gradient to G, writes L_e to lengths_, returns
+  /// their energy ½ k (L − L0)² + (c / 2h) (ê_n·(Δx_j − Δx_i))², Δx = x − x_n.
+  template <bool kDamped>
+  double edge_gradient(const Vertices& X, Vertices& G) {
+    const Edges& E = env_->rest.edges();
+    const int* ed = E.data();
+    const double* x = X.data();
+    const double* xn = xn_->data();
+    const double* r = env_->rest.rest_lengths().data();
+    const double* kk = env_->stiffness.data();
+    const double* un = un_.data();
+    double* g = G.data();
+    double* len = lengths_.data();
+    const double ch = c_h_;
+    double energy = 0;
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const int i = ed[2 * e], j = ed[2 * e + 1];
+      const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+      const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+      len[e] = L;
+      const double s = L - r[e];
+      energy += 0.5 * kk[e] * s * s;
+      const double t = kk[e] * s / L;  // ∂U/∂x_j = k (L − L0) ê
+      double gx = t * dx, gy = t * dy, gz = t * dz;
+      if constexpr (kDamped) {
+        const double q = un[3 * e] * ((x[3 * j] - xn[3 * j]) - (x[3 * i] - xn[3 * i])) +
+                         un[3 * e + 1] * ((x[3 * j + 1] - xn[3 * j + 1]) - (x[3 * i + 1] - xn[3 * i + 1])) +
+                         un[3 * e + 2] * ((x[3 * j + 2] - xn[3 * j + 2]) - (x[3 * i + 2] - xn[3 * i + 2]));
+        energy += 0.5 * ch * q * q;
+        gx += ch * q * un[3 * e];
+        gy += ch * q * un[3 * e + 1];
+        gz += ch * q * un[3 * e + 2];
+      }
+      g[3 * j] += gx; g[3 * j + 1] += gy; g[3 * j + 2] += gz;
+      g[3 * i] -= gx; g[3 * i + 1] -= gy; g[3 * i + 2] -= gz;
+    }
+    return energy;
+  }
+
+  /// H_e dp = k (ê·dp) ê + k (1 − L0/L)(dp − (ê·dp) ê) + (c/h)(ê_n·dp) ê_n, added to out, and
+  /// with gas the edge's share of −(p − p_amb) ∇²V P.
+  template <bool kDamped, bool kGas>
+  void edge_hessian_times(const Vertices& P, Vertices& out) const {
+    const Edges& E = env_->rest.edges();
+    const int* ed = E.data();
+    const double* p = P.data();
+    const double* u = u_.data();
+    const double* un = un_.data();
+    const double* lat = lateral_.data();
+    const double* al = along_.data();
+    const double* wv = wv_.data();
+    const double ch = c_h_;
+    double* o = out.data();
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const int i = ed[2 * e], j = ed[2 * e + 1];
+      const double px = p[3 * j] - p[3 * i], py = p[3 * j + 1] - p[3 * i + 1], pz = p[3 * j + 2] - p[3 * i + 2];
+      const double ux = u[3 * e], uy = u[3 * e + 1], uz = u[3 * e + 2];
+      const double a = al[e] * (ux * px + uy * py + uz * pz);
+      double hx = a * ux + lat[e] * px, hy = a * uy + lat[e] * py, hz = a * uz + lat[e] * pz;
+      if constexpr (kDamped) {
+        const double b = ch * (un[3 * e] * px + un[3 * e + 1] * py + un[3 * e + 2] * pz);
+        hx += b * un[3 * e];
+        hy += b * un[3 * e + 1];
+        hz += b * un[3 * e + 2];
+      }
+      double ix = -hx, iy = -hy, iz = -hz;
+      if constexpr (kGas) {
+        const double wx = wv[3 * e], wy = wv[3 * e + 1], wz = wv[3 * e + 2];
+        const double* pi = p + 3 * i;
+        const double* pj = p + 3 * j;
+        ix += wy * pj[2] - wz * pj[1];
+        iy += wz * pj[0] - wx * pj[2];
+        iz += wx * pj[1] - wy * pj[0];
+        hx -= wy * pi[2] - wz * pi[1];
+        hy -= wz * pi[0] - wx * pi[2];
+        hz -= wx * pi[1] - wy * pi[0];
+      }
+      o[3 * j] += hx; o[3 * j + 1] += hy; o[3 * j + 2] += hz;
+      o[3 * i] += ix; o[3 * i + 1] += iy; o[3 * i + 2] += iz;
+    }
+  }
+
   const EnvelopeModel* env_ = nullptr;
+  Vertices wv_;  // per edge, −(p − p_amb)(x_l − x_k)/6 at the linearisation
   const Gas* gas_ = nullptr;
-  double p_amb_ = 0, h_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0;
+  double p_amb_ = 0, h_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0, min_rest_ = 0;
   const Vertices* xn_ = nullptr;
   const Vertices* xt_ = nullptr;
-  Eigen::VectorXd mh2_, lateral_;
+  Eigen::VectorXd mh2_, lateral_, along_, lengths_, inv_;  // along_ = k − lateral_; inv_: scratch
   Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
   Vertices un_, u_, Xl_, grad_volume_, grad_lin_, scratch_;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
+  const double* last_x_ = nullptr;  // storage of the last gradient()'s X
+  double volume_ = 0;
+  bool have_volume_ = false;
 };
 
 }  // namespace
@@ -198,7 +327,12 @@ class ImplicitObjective final : public Objective {
 struct Simulation::ImplicitWorkspace {
   ImplicitObjective objective;
   NewtonWorkspace newton;
-  Vertices x_n, x_tilde, X, fext;
+  Vertices x_n, x_tilde, X;
+  // the last step's check: volume at X_ (valid while steps_state_ == volume_state), finiteness,
+  // kinetic energy relative to the centroid
+  double volume = 0, internal = 0;
+  long volume_state = -1;
+  bool finite = true;
   double scale = 0;      // force_scale() at the last refresh
   long substeps = 0;     // implicit substeps taken
   long scale_step = -1;  // the substep it was computed at (-1: refresh at the next one)
@@ -279,22 +413,6 @@ double Simulation::force_scale(const Vertices& X) const {
 
 double Simulation::ambient_pressure() const {
   return envr_.ambient.at(mass_centroid(X_).z()).pressure;
-}
-
-void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out) {
-  explicit_forces(X, Vel, enclosed_volume(X, env_.rest.F()), out);
-}
-
-void Simulation::explicit_forces(const Vertices& X, const Vertices& Vel, double V, Vertices& out) {
-  // Gravity on envelope and gas, buoyancy, drag, air damping: everything but springs, gas
-  // pressure and edge damping, each spread over the vertices by mass.
-  const Eigen::Vector3d whole = whole_force(X, mass_centroid(X), Vel.transpose() * env_.weight, V);
-  for (Eigen::Index i = 0; i < X.rows(); ++i) out.row(i) += env_.weight(i) * whole.transpose();
-  if (opt_.air_damping > 0) {
-    const double gas_mass = popped() ? 0.0 : gas_.mass();
-    for (Eigen::Index i = 0; i < X.rows(); ++i)
-      out.row(i) -= opt_.air_damping * (env_.mass(i) + gas_mass * env_.weight(i)) * Vel.row(i);
-  }
 }
 
 Eigen::Vector3d Simulation::whole_force(const Vertices& X, const Eigen::Vector3d& centroid,
@@ -549,10 +667,11 @@ void Simulation::substep(double h) {
   } else {
     implicit_step(h);
     ++steps_state_;  // X_ moved
+    implicit_->volume_state = steps_state_;
   }
   time_ += h;
   if (fused) check_state(h, fused_finite_, fused_volume_, fused_internal_);
-  else check(h);
+  else check_state(h, implicit_->finite, implicit_->volume, implicit_->internal);
 }
 
 void Simulation::implicit_step(double h) {
@@ -560,12 +679,33 @@ void Simulation::implicit_step(double h) {
   ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
   const Eigen::VectorXd& mass = vertex_mass_;
-  w.fext.setZero(n, 3);
-  explicit_forces(X_, Vel_, w.fext);
+  // Gravity, buoyancy, drag and air damping at x_n, spread over the vertices by mass (the volume
+  // at X_ is the last check's, unless X_ has moved since).
+  const double V0 = w.volume_state == steps_state_ ? w.volume : enclosed_volume(X_, env_.rest.F());
+  const Eigen::Vector3d centroid = mass_centroid(X_);
+  const Eigen::Vector3d whole = whole_force(X_, centroid, Vel_.transpose() * env_.weight, V0);
+  // x̃ = x_n + h v_n + h² M⁻¹ f_ext, and the largest |f_ext|² or |m v / h|² on a vertex
   w.x_tilde.resize(n, 3);
-  w.x_tilde.noalias() = X_ + h * Vel_ + (h * h) * (inv_mass_.asDiagonal() * w.fext);
+  const double* x = X_.data();
+  const double* v = Vel_.data();
+  const double* wt = env_.weight.data();
+  double* xt = w.x_tilde.data();
+  const double air = opt_.air_damping;
+  double largest2 = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double f2 = 0, p2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index q = 3 * i + c;
+      const double f = wt[i] * whole(c) - air * mass(i) * v[q];
+      xt[q] = x[q] + h * v[q] + (h * h) * f * inv_mass_(i);
+      f2 += f * f;
+      p2 += v[q] * v[q];
+    }
+    largest2 = std::max({largest2, f2, mass(i) * mass(i) * p2 / (h * h)});
+  }
   w.x_n = X_;
-  w.objective.begin_step(env_, popped() ? nullptr : &gas_, ambient_pressure(), w.x_n, w.x_tilde, mass, h, opt_.edge_damping);
+  w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure, w.x_n, w.x_tilde,
+                         mass, h, opt_.edge_damping);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
   // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.
@@ -580,11 +720,7 @@ void Simulation::implicit_step(double h) {
     // strain), so the tolerance is a strain of implicit_tolerance.
     w.floor = (env_.stiffness.array() * env_.rest.rest_lengths().array()).maxCoeff();
   }
-  double scale = std::max(w.scale, w.floor);
-  double largest2 = 0;  // the largest |f_ext|² or |m v / h|² on a vertex
-  for (Eigen::Index i = 0; i < n; ++i)
-    largest2 = std::max({largest2, w.fext.row(i).squaredNorm(), mass(i) * mass(i) * Vel_.row(i).squaredNorm() / (h * h)});
-  scale = std::max(scale, std::sqrt(largest2));
+  const double scale = std::max({w.scale, w.floor, std::sqrt(largest2)});
   NewtonOptions no;
   no.gradient_tolerance = opt_.implicit_tolerance * std::max(scale, 1e-300);
   no.max_iterations = 50;
@@ -593,8 +729,38 @@ void Simulation::implicit_step(double h) {
   newton_iterations_ += r.iterations;
   cg_iterations_ += r.cg_iterations;
   if (!r.converged) diverge(h, "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) + " N after " + std::to_string(r.iterations) + " iterations)");
-  Vel_.noalias() = (w.X - w.x_n) / h;
+  // v = (x − x_n) / h, with the sums for the kinetic energy relative to the centroid
+  const double* xn = w.x_n.data();
+  const double* xs = w.X.data();
+  double* vel = Vel_.data();
+  double mv2 = 0, m_total = 0;
+  Eigen::Vector3d mv = Eigen::Vector3d::Zero();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double v2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index q = 3 * i + c;
+      vel[q] = (xs[q] - xn[q]) / h;
+      v2 += vel[q] * vel[q];
+      mv(c) += mass(i) * vel[q];
+    }
+    mv2 += mass(i) * v2;
+    m_total += mass(i);
+  }
   X_.swap(w.X);
+  // The check's survey and volume come from Newton's last evaluation, which is at the new state
+  // when it converged (recomputed only if it was not).
+  if (w.objective.evaluated_at(X_)) {
+    Eigen::VectorXd& L = w.objective.lengths();
+    const bool have_before = lengths_.size() == L.size();
+    survey_ = survey_lengths(env_.rest.rest_lengths(), env_.stiffness, L.data(), have_before ? lengths_.data() : nullptr);
+    lengths_.swap(L);
+    w.volume = w.objective.have_volume() ? w.objective.volume() : enclosed_volume(X_, env_.rest.F());
+  } else {
+    survey_ = survey_edges(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, lengths_);
+    w.volume = enclosed_volume(X_, env_.rest.F());
+  }
+  w.finite = std::isfinite(mv2);  // v, and so x, are finite
+  w.internal = std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total));
 }
 
 void Simulation::step() {
@@ -641,28 +807,6 @@ void Simulation::step() {
     }
   }
   ++steps_;
-}
-
-void Simulation::check(double h) {
-  if (!all_finite(X_) || !all_finite(Vel_)) diverge(h, "a coordinate or velocity became non-finite");
-  // The implicit integrator's check (the explicit ones get these sums from their fused passes).
-  survey_ = survey_edges(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, lengths_);
-  const double V = enclosed_volume(X_, env_.rest.F());
-  // Kinetic energy of the motion relative to the centroid. Numerical instability shows as this
-  // energy multiplying step after step (by (hω)² per step beyond the limit), or growing past any
-  // physical budget: the most the gas ever held (max p V = n R T for an isothermal gas) plus
-  // the springs' initial energy.
-  const double gas_mass = popped() ? 0.0 : gas_.mass();
-  double mv2 = 0;
-  Eigen::Vector3d mv = Eigen::Vector3d::Zero();
-  double m_total = 0;
-  for (Eigen::Index i = 0; i < X_.rows(); ++i) {
-    const double mi = env_.mass(i) + gas_mass * env_.weight(i);
-    mv2 += mi * Vel_.row(i).squaredNorm();
-    mv += mi * Vel_.row(i).transpose();
-    m_total += mi;
-  }
-  check_state(h, true, V, std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total)));
 }
 
 void Simulation::check_state(double h, bool finite, double V, double internal) {

@@ -1,11 +1,13 @@
 #include "balloon/physics/potential.hpp"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <random>
 
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/physics/forces.hpp"
+#include "support/test_meshes.hpp"
 
 using namespace balloon;
 
@@ -127,4 +129,54 @@ TEST_CASE("Membrane stiffness does not change when the icosphere is refined", "[
   const EnvelopeModel env = make_envelope(icosphere(3, 0.15), 0.003, Material{});
   CHECK(env.mass.sum() == Approx(0.003).epsilon(1e-14));
   CHECK(env.mass.minCoeff() > 0.5 * env.mass.maxCoeff());
+}
+
+namespace {
+/// (∇²V P) from the edge vectors of volume_hessian_edge_vectors: w_e × P_j on i, −w_e × P_i on j.
+Vertices edge_block_product(const TriMesh& m, const Vertices& X, const Vertices& P) {
+  Vertices W;
+  volume_hessian_edge_vectors(m, X, 1.0, W);
+  Vertices out = Vertices::Zero(X.rows(), 3);
+  for (Eigen::Index e = 0; e < m.edges().rows(); ++e) {
+    const int i = m.edges()(e, 0), j = m.edges()(e, 1);
+    const Eigen::RowVector3d w = W.row(e);
+    out.row(i) += w.cross(P.row(j));
+    out.row(j) -= w.cross(P.row(i));
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("The volume Hessian in edge blocks equals differences of the volume gradient", "[physics][forces]") {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01;
+  auto check = [&](const Vertices& V, const Faces& F) {
+    const TriMesh m(V, F);
+    Vertices P(V.rows(), 3);
+    for (Eigen::Index i = 0; i < P.size(); ++i) P.data()[i] = n01(rng);
+    const Vertices HP = edge_block_product(m, V, P);
+    // independent truth: central differences of ∇V (exact here: ∇V is quadratic in X)
+    Vertices Gp, Gm;
+    const double t = 1e-3;
+    volume_gradient(F, V + t * P, Gp);
+    volume_gradient(F, V - t * P, Gm);
+    const Vertices fd = (Gp - Gm) / (2 * t);
+    CHECK((HP - fd).cwiseAbs().maxCoeff() <= 1e-9 * fd.cwiseAbs().maxCoeff());
+    // and the face-by-face product
+    Vertices faces = Vertices::Zero(V.rows(), 3);
+    volume_hessian_times(F, V, P, 1.0, faces);
+    CHECK((HP - faces).cwiseAbs().maxCoeff() <= 1e-12 * faces.cwiseAbs().maxCoeff());
+  };
+  SECTION("jiggled closed icosphere") {
+    const TriMesh m = icosphere(2, 1.0);
+    check(jiggled(m, 0.05, 5), m.F());
+  }
+  SECTION("tetrahedron, far from the origin") {
+    const test::Soup s = test::translated(test::tetrahedron(), Eigen::Vector3d(3, -2, 5));
+    check(s.V, s.F);
+  }
+  SECTION("cube") {
+    const test::Soup s = test::cube(2.0);
+    check(s.V, s.F);
+  }
 }

@@ -49,6 +49,21 @@ struct EdgeSurvey {
 EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                         const Vertices& X, Eigen::VectorXd& lengths);
 
+/// The Hessian of the enclosed volume as edge blocks, scaled: for edge e = (i, j) = E.row(e),
+/// ∂²V/∂x_i∂x_j = [w_e]× (w_e × p = the block times p) and ∂²V/∂x_j∂x_i = −[w_e]×, with
+/// w_e = (x_l − x_k)/6 summed over the faces using e, k opposite e in a face that runs i → j and
+/// l in one that runs j → i; ∂²V/∂x_i² = 0 (V is linear in each vertex). So (∇²V P)_i gets
+/// w_e × P_j and (∇²V P)_j gets −w_e × P_i, the same product as volume_hessian_times without its
+/// face pass. Precondition: a closed, consistently oriented mesh (where the corner terms of
+/// ∂²V/∂x_i² cancel; on an open mesh this is the Hessian of the origin-referenced Σ a·(b × c)/6).
+/// Writes scale · w_e to W (#E by 3).
+void volume_hessian_edge_vectors(const TriMesh& mesh, const Vertices& X, double scale, Vertices& W);
+
+/// The same survey of lengths already measured (lengths[e], #E doubles), with jumps against
+/// before[e] when `before` is not null.
+EdgeSurvey survey_lengths(const Eigen::VectorXd& rest, const Eigen::VectorXd& k, const double* lengths,
+                          const double* before);
+
 /// Combines the survey of one range of edges into that of the ranges before it: sums the energy,
 /// keeps the larger maxima (the earlier edge on a tie, as one pass over both ranges would).
 void merge_survey(EdgeSurvey& into, const EdgeSurvey& later);

@@ -145,12 +145,9 @@ class Simulation {
   void fused_evaluate(const double* before, double* lengths);  // edge + face passes at X_, Vel_
   void fused_prime();                               // vertex sums + evaluation at the current state
   void check_state(double h, bool finite, double V, double internal);
-  void explicit_forces(const Vertices& X, const Vertices& Vel, Vertices& out);  // non-potential
-  void explicit_forces(const Vertices& X, const Vertices& Vel, double volume, Vertices& out);
   Eigen::Vector3d whole_force(const Vertices& X, const Eigen::Vector3d& centroid, const Eigen::Vector3d& velocity,
                               double volume);  // gravity, buoyancy, drag on the whole balloon, N
   void implicit_step(double h);
-  void check(double h);
   [[noreturn]] void diverge(double h, const std::string& why);
   double ambient_pressure() const;
   double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex
