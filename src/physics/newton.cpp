@@ -84,9 +84,9 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
   Vertices& Xt = w.Xt;
   Vertices& p = w.p;
   double fx = f.gradient(X, G);
-  const double g0 = std::max(max_row_norm(G), 1e-300);
+  double gn = max_row_norm(G);  // of the current G, kept up to date below
+  const double g0 = std::max(gn, 1e-300);
   for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
-    const double gn = max_row_norm(G);
     if (!std::isfinite(gn)) break;
     if (gn <= o.gradient_tolerance) {
       res.converged = true;
@@ -118,6 +118,7 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
         X.swap(Xt);
         G.swap(Gt);
         fx = ft;
+        gn = max_row_norm(G);
         accepted = true;
         break;
       }
@@ -125,7 +126,7 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
     }
     if (!accepted) break;
   }
-  res.gradient_norm = max_row_norm(G);
+  res.gradient_norm = gn;
   res.value = fx;
   return res;
 }

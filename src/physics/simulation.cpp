@@ -34,9 +34,10 @@ std::string num(double x) {
 /// over the faces and two over the vertices; the preconditioner is block Jacobi (3×3 per vertex).
 class ImplicitObjective final : public Objective {
  public:
-  /// Sets up the step from x_n (#V by 3), x̃, the vertex masses m_i and h.
+  /// Sets up the step from x_n (#V by 3; it must stay in place until the step is taken), x̃, the
+  /// vertex masses m_i and h. `lengths_n`, when not null, holds the #E edge lengths at x_n.
   void begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n, const Vertices& x_tilde,
-                  const Eigen::VectorXd& mass, double h, double c_edge) {
+                  const Eigen::VectorXd& mass, double h, double c_edge, const double* lengths_n) {
     env_ = &env;
     gas_ = gas;
     p_amb_ = p_ambient;
@@ -44,7 +45,7 @@ class ImplicitObjective final : public Objective {
     xt_ = &x_tilde;
     h_ = h;
     c_h_ = c_edge / h;
-    mh2_ = mass / (h * h);
+    mh2_ = (1.0 / (h * h)) * mass;
     const Edges& E = env.rest.edges();
     un_.resize(E.rows(), 3);
     if (c_edge > 0) {
@@ -57,9 +58,10 @@ class ImplicitObjective final : public Objective {
       for (Eigen::Index e = 0; e < E.rows(); ++e) {
         const int i = ed[2 * e], j = ed[2 * e + 1];
         for (int c = 0; c < 3; ++c) u[3 * e + c] = x[3 * j + c] - x[3 * i + c];
-        inv[e] = u[3 * e] * u[3 * e] + u[3 * e + 1] * u[3 * e + 1] + u[3 * e + 2] * u[3 * e + 2];
+        if (!lengths_n) inv[e] = std::sqrt(u[3 * e] * u[3 * e] + u[3 * e + 1] * u[3 * e + 1] + u[3 * e + 2] * u[3 * e + 2]);
       }
-      for (Eigen::Index e = 0; e < E.rows(); ++e) inv[e] = 1.0 / std::sqrt(inv[e]);
+      const double* L = lengths_n ? lengths_n : inv;
+      for (Eigen::Index e = 0; e < E.rows(); ++e) inv[e] = 1.0 / L[e];
       for (Eigen::Index e = 0; e < E.rows(); ++e)
         for (int c = 0; c < 3; ++c) u[3 * e + c] *= inv[e];
     }
@@ -327,7 +329,7 @@ class ImplicitObjective final : public Objective {
 struct Simulation::ImplicitWorkspace {
   ImplicitObjective objective;
   NewtonWorkspace newton;
-  Vertices x_n, x_tilde, X;
+  Vertices x_tilde, X;
   // the last step's check: volume at X_ (valid while steps_state_ == volume_state), finiteness,
   // kinetic energy relative to the centroid
   double volume = 0, internal = 0;
@@ -703,9 +705,11 @@ void Simulation::implicit_step(double h) {
     }
     largest2 = std::max({largest2, f2, mass(i) * mass(i) * p2 / (h * h)});
   }
-  w.x_n = X_;
-  w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure, w.x_n, w.x_tilde,
-                         mass, h, opt_.edge_damping);
+  // x_n is X_ itself, which stays as it is until the swap below; its edge lengths are the last
+  // check's while X_ has not moved since
+  const bool lengths_current = w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
+  w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure, X_, w.x_tilde,
+                         mass, h, opt_.edge_damping, lengths_current ? lengths_.data() : nullptr);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
   // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.
@@ -730,7 +734,7 @@ void Simulation::implicit_step(double h) {
   cg_iterations_ += r.cg_iterations;
   if (!r.converged) diverge(h, "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) + " N after " + std::to_string(r.iterations) + " iterations)");
   // v = (x − x_n) / h, with the sums for the kinetic energy relative to the centroid
-  const double* xn = w.x_n.data();
+  const double* xn = X_.data();
   const double* xs = w.X.data();
   double* vel = Vel_.data();
   double mv2 = 0, m_total = 0;
