@@ -185,6 +185,7 @@ int main(int argc, char** argv) {
   SimulationOptions o;
   o.edge_damping = 0.0005;
   o.integrator = Integrator::SymplecticEuler;
+  o.threads = 1;  // explicitly: the automatic choice is two threads at this many edges
   Simulation probe(env, gas, e, o);
   probe.set_state(eq.X, Vertices::Zero(eq.X.rows(), 3));
   o.dt = 0.5 * probe.stability_limit();

@@ -134,7 +134,7 @@ int bench_step(const BenchArgs& a) {
   const Row rows[] = {{Integrator::ExplicitEuler, 0.05 * limit, 100, 1},  {Integrator::SymplecticEuler, 0.5 * limit, 100, 1},
                       {Integrator::VelocityVerlet, 0.5 * limit, 100, 1},  {Integrator::ExplicitEuler, 0.05 * limit, 100, 2},
                       {Integrator::SymplecticEuler, 0.5 * limit, 100, 2}, {Integrator::VelocityVerlet, 0.5 * limit, 100, 2},
-                      {Integrator::ImplicitEuler, 1.0 / 240, 3, 1}};
+                      {Integrator::ImplicitEuler, 1.0 / 240, 24, 1}};  // batches of 0.1 s: mostly settled steps
   for (const Row row : rows) {
     Simulation sim = bench_balloon(a.level, row.integrator, row.dt, row.threads);
     std::vector<double> per_step;
