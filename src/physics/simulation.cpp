@@ -25,6 +25,11 @@ std::string num(double x) {
   return b;
 }
 
+/// The c-th of `chunks` equal ranges of [0, n).
+std::pair<Eigen::Index, Eigen::Index> chunk_range(Eigen::Index n, int c, int chunks) {
+  return {n * c / chunks, n * (c + 1) / chunks};
+}
+
 /// The implicit Euler step as a minimisation over the new positions x:
 ///   E(x) = 1/(2h²) (x − x̃)ᵀ M (x − x̃) + U(x) + 1/(2h) (x − x_n)ᵀ D (x − x_n),
 /// with x̃ = x_n + h v_n + h² M⁻¹ f_ext (gravity, buoyancy, drag, air damping, explicit) and D the
@@ -37,8 +42,9 @@ class ImplicitObjective final : public Objective {
   /// Sets up the step from x_n (#V by 3; it must stay in place until the step is taken), x̃, the
   /// vertex masses m_i and h. `lengths_n`, when not null, holds the #E edge lengths at x_n.
   void begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n, const Vertices& x_tilde,
-                  const Eigen::VectorXd& mass, double h, double c_edge, const double* lengths_n) {
+                  const Eigen::VectorXd& mass, double h, double c_edge, const double* lengths_n, int threads) {
     env_ = &env;
+    threads_ = threads;
     gas_ = gas;
     p_amb_ = p_ambient;
     xn_ = &x_n;
@@ -72,21 +78,39 @@ class ImplicitObjective final : public Objective {
   double value(const Vertices& X) override { return gradient(X, scratch_); }
 
   double gradient(const Vertices& X, Vertices& G) override {
-    const Eigen::Index n = X.rows(), m = env_->rest.edges().rows();
-    G.setZero(n, 3);
+    const Faces& F = env_->rest.F();
+    const Eigen::Index n = X.rows(), m = env_->rest.edges().rows(), nf = F.rows();
+    G.resize(n, 3);
     lengths_.resize(m);
-    double energy = c_h_ > 0 ? edge_gradient<true>(X, G) : edge_gradient<false>(X, G);
+    const bool gas = gas_ != nullptr;
+    // edges and faces in two fixed halves, each into its own buffers (on two threads when
+    // threads_ = 2; the same sums either way)
+    double energy_half[kHalves] = {}, six_half[kHalves] = {};
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+    for (int c = 0; c < kHalves; ++c) {
+      part_[c].setZero(n, 3);
+      const auto [e0, e1] = chunk_range(m, c, kHalves);
+      energy_half[c] = c_h_ > 0 ? edge_gradient<true>(X, part_[c], e0, e1) : edge_gradient<false>(X, part_[c], e0, e1);
+      if (gas) {
+        gv_part_[c].setZero(n, 3);
+        const auto [f0, f1] = chunk_range(nf, c, kHalves);
+        six_half[c] = volume_gradient_range(F, X, ref_, f0, f1, gv_part_[c]);
+      }
+    }
+    double energy = energy_half[0] + energy_half[1];
     double gauge = 0;
-    have_volume_ = gas_ != nullptr;
-    if (gas_) {
-      grad_volume_.setZero(n, 3);
-      volume_ = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_volume_) / 6.0;
+    have_volume_ = gas;
+    if (gas) {
+      volume_ = (six_half[0] + six_half[1]) / 6.0;
       energy += gas_->energy(volume_) + p_amb_ * volume_;
       gauge = gas_->pressure(volume_) - p_amb_;  // ∂U/∂x = −(p − p_amb) ∇V
     }
     const double* x = X.data();
     const double* xt = xt_->data();
-    const double* gv = gas_ ? grad_volume_.data() : nullptr;
+    const double* s0 = part_[0].data();
+    const double* s1 = part_[1].data();
+    const double* gv0 = gas ? gv_part_[0].data() : nullptr;
+    const double* gv1 = gas ? gv_part_[1].data() : nullptr;
     const double* mh2 = mh2_.data();
     double* g = G.data();
     double inertia = 0;
@@ -96,7 +120,7 @@ class ImplicitObjective final : public Objective {
         const Eigen::Index q = 3 * i + c;
         const double d = x[q] - xt[q];
         d2 += d * d;
-        g[q] += mh2[i] * d - (gv ? gauge * gv[q] : 0.0);
+        g[q] = s0[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0);
       }
       inertia += mh2[i] * d2;
     }
@@ -172,28 +196,36 @@ class ImplicitObjective final : public Objective {
   }
 
   void hessian_times(const Vertices& P, Vertices& out) override {
-    const Eigen::Index n = P.rows();
+    const Eigen::Index n = P.rows(), m = env_->rest.edges().rows();
     out.resize(n, 3);
     const double* p = P.data();
-    const double* mh2 = mh2_.data();
-    double* o = out.data();
-    // the mass term M/h² P starts the sum; the gas term's ∇Vᵀ P is taken on the way
     const double* gl = gas_ ? grad_lin_.data() : nullptr;
-    double gp = 0;
+    // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V: the second term in
+    // the edge pass, the first (rank one) from ∇Vᵀ P, taken over the vertices on the way.
+    double gp_half[kHalves] = {};
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+    for (int c = 0; c < kHalves; ++c) {
+      part_[c].setZero(n, 3);
+      const auto [e0, e1] = chunk_range(m, c, kHalves);
+      if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, part_[c], e0, e1) : edge_hessian_times<true, false>(P, part_[c], e0, e1);
+      else gas_ ? edge_hessian_times<false, true>(P, part_[c], e0, e1) : edge_hessian_times<false, false>(P, part_[c], e0, e1);
+      if (gl) {
+        const auto [v0, v1] = chunk_range(3 * n, c, kHalves);
+        double gp = 0;
+        for (Eigen::Index q = v0; q < v1; ++q) gp += gl[q] * p[q];
+        gp_half[c] = gp;
+      }
+    }
+    const double s = gl ? dp_dv_ * (gp_half[0] + gp_half[1]) : 0.0;
+    const double* mh2 = mh2_.data();
+    const double* s0 = part_[0].data();
+    const double* s1 = part_[1].data();
+    double* o = out.data();
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {
         const Eigen::Index q = 3 * i + c;
-        o[q] = mh2[i] * p[q];
-        if (gl) gp += gl[q] * p[q];
+        o[q] = mh2[i] * p[q] + s0[q] + s1[q] - (gl ? s * gl[q] : 0.0);
       }
-    // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V: the second term in
-    // the edge pass, the first (rank one) after it.
-    if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, out) : edge_hessian_times<true, false>(P, out);
-    else gas_ ? edge_hessian_times<false, true>(P, out) : edge_hessian_times<false, false>(P, out);
-    if (gas_) {
-      const double s = dp_dv_ * gp;
-      for (Eigen::Index q = 0; q < 3 * n; ++q) o[q] -= s * gl[q];
-    }
   }
 
   Eigen::VectorXd hessian_diagonal() override {  // not used: precondition() is block Jacobi
@@ -229,7 +261,7 @@ class ImplicitObjective final : public Objective {
   /// Springs and edge damping: adds their gradient to G, writes L_e to lengths_, returns
   /// their energy ½ k (L − L0)² + (c / 2h) (ê_n·(Δx_j − Δx_i))², Δx = x − x_n.
   template <bool kDamped>
-  double edge_gradient(const Vertices& X, Vertices& G) {
+  double edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin, Eigen::Index end) {
     const Edges& E = env_->rest.edges();
     const int* ed = E.data();
     const double* x = X.data();
@@ -241,7 +273,7 @@ class ImplicitObjective final : public Objective {
     double* len = lengths_.data();
     const double ch = c_h_;
     double energy = 0;
-    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    for (Eigen::Index e = begin; e < end; ++e) {
       const int i = ed[2 * e], j = ed[2 * e + 1];
       const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
       const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -268,7 +300,7 @@ class ImplicitObjective final : public Objective {
   /// H_e dp = k (ê·dp) ê + k (1 − L0/L)(dp − (ê·dp) ê) + (c/h)(ê_n·dp) ê_n, added to out, and
   /// with gas the edge's share of −(p − p_amb) ∇²V P.
   template <bool kDamped, bool kGas>
-  void edge_hessian_times(const Vertices& P, Vertices& out) const {
+  void edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin, Eigen::Index end) const {
     const Edges& E = env_->rest.edges();
     const int* ed = E.data();
     const double* p = P.data();
@@ -279,7 +311,7 @@ class ImplicitObjective final : public Objective {
     const double* wv = wv_.data();
     const double ch = c_h_;
     double* o = out.data();
-    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+    for (Eigen::Index e = begin; e < end; ++e) {
       const int i = ed[2 * e], j = ed[2 * e + 1];
       const double px = p[3 * j] - p[3 * i], py = p[3 * j + 1] - p[3 * i + 1], pz = p[3 * j + 2] - p[3 * i + 2];
       const double ux = u[3 * e], uy = u[3 * e + 1], uz = u[3 * e + 2];
@@ -319,6 +351,9 @@ class ImplicitObjective final : public Objective {
   Vertices un_, u_, Xl_, grad_volume_, grad_lin_, scratch_;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
   const double* last_x_ = nullptr;  // storage of the last gradient()'s X
+  static constexpr int kHalves = 2;  // edges, faces and vertices in two fixed halves
+  int threads_ = 1;                  // 1 or 2: the halves on one thread or two
+  Vertices part_[kHalves], gv_part_[kHalves];  // per half: springs (or H P), ∇V
   double volume_ = 0;
   bool have_volume_ = false;
 };
@@ -432,12 +467,6 @@ Eigen::Vector3d Simulation::whole_force(const Vertices& X, const Eigen::Vector3d
   return whole;
 }
 
-namespace {
-/// The c-th of `chunks` equal ranges of [0, n).
-std::pair<Eigen::Index, Eigen::Index> chunk_range(Eigen::Index n, int c, int chunks) {
-  return {n * c / chunks, n * (c + 1) / chunks};
-}
-}  // namespace
 
 void Simulation::fused_evaluate(const double* before, double* lengths) {
   // One pass over the edges (springs, damping, survey) and one over the faces (volume, ∇V) at
@@ -709,7 +738,7 @@ void Simulation::implicit_step(double h) {
   // check's while X_ has not moved since
   const bool lengths_current = w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
   w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure, X_, w.x_tilde,
-                         mass, h, opt_.edge_damping, lengths_current ? lengths_.data() : nullptr);
+                         mass, h, opt_.edge_damping, lengths_current ? lengths_.data() : nullptr, threads_);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
   // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.

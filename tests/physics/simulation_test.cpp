@@ -364,4 +364,27 @@ TEST_CASE("The explicit integrators' fused passes apply -grad U, and one or two 
       CHECK((out[0] - X0).cwiseAbs().maxCoeff() > 0.0);  // it moved
     }
   }
+  SECTION("implicit Euler: two threads reproduce one thread bit for bit (Newton's passes in fixed halves)") {
+    Environment e;
+    e.wind = Eigen::Vector3d(2.0, 0.5, 0.0);
+    Vertices out[2];
+    int newton[2] = {0, 0};
+    for (int threads : {1, 2}) {
+      SimulationOptions o;
+      o.integrator = Integrator::ImplicitEuler;
+      o.dt = 2e-3;
+      o.edge_damping = 0.0005;
+      o.air_damping = 0.1;
+      o.threads = threads;
+      Simulation sim(env, gas, e, o);
+      sim.set_state(X0, Vertices::Zero(X0.rows(), 3));
+      for (int s = 0; s < 25; ++s) sim.step();
+      out[threads - 1] = sim.positions();
+      newton[threads - 1] = sim.implicit_newton_iterations();
+    }
+    CHECK(newton[0] == newton[1]);
+    CHECK(newton[0] > 25);  // Newton did work on every step
+    CHECK((out[0] - out[1]).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((out[0] - X0).cwiseAbs().maxCoeff() > 0.0);
+  }
 }
