@@ -1,6 +1,7 @@
 #include "balloon/physics/simulation.hpp"
 
 #include <catch2/catch.hpp>
+#include <iomanip>
 #include <cmath>
 #include <iostream>
 
@@ -233,7 +234,14 @@ TEST_CASE("An inflow run pops at the most stretched edge", "[physics][dynamics][
       best = e;
     }
   }
-  CHECK(ev.edge == best);
+  // The pop edge is the most stretched one, up to rounding: on this symmetric icosphere several
+  // edges tie to the last digits, and L > best·L0 (the survey's test) and L/L0 > best (this one)
+  // may round a tie either way.
+  const double pop_edge_stretch =
+      (sim.positions().row(E(ev.edge, 1)) - sim.positions().row(E(ev.edge, 0))).norm() / env.rest.rest_lengths()(ev.edge);
+  INFO(std::setprecision(17) << "pop edge " << ev.edge << " at " << pop_edge_stretch << "; the largest: edge " << best
+                             << " at " << best_stretch);
+  CHECK(pop_edge_stretch >= best_stretch * (1.0 - 1e-12));
   CHECK(ev.stretch == Approx(best_stretch));
   CHECK(ev.stretch > 1.8);
   CHECK(ev.strain == Approx(ev.stretch - 1.0));
