@@ -123,6 +123,11 @@ target_link_libraries(balloon PRIVATE balloon_io balloon_geometry CLI11::CLI11 n
 target_compile_options(balloon PRIVATE ${BALLOON_WARNINGS})
 
 # --- tools ---------------------------------------------------------------------------------------
+# What bounds the explicit edge pass (ns per edge of the fused kernel and of its parts).
+add_executable(balloon_edge_kernels tools/edge_kernels.cpp)
+target_link_libraries(balloon_edge_kernels PRIVATE balloon_physics balloon_geometry)
+target_compile_options(balloon_edge_kernels PRIVATE ${BALLOON_WARNINGS} -fno-math-errno)
+
 add_executable(balloon_make_meshes tools/make_meshes.cpp)
 target_link_libraries(balloon_make_meshes PRIVATE balloon_io balloon_geometry)
 target_compile_options(balloon_make_meshes PRIVATE ${BALLOON_WARNINGS})

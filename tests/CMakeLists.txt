@@ -62,5 +62,6 @@ if(TARGET balloon_bullet_peer)
   add_test(NAME tools.bullet_peer COMMAND balloon_bullet_peer 2)
   set_tests_properties(tools.bullet_peer PROPERTIES PASS_REGULAR_EXPRESSION "implicit Euler, 2 s settled +0.00417 +1.0000000")
 endif()
+add_test(NAME tools.edge_kernels COMMAND balloon_edge_kernels 3)  # the alternatives' forces match the kernel's
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
   $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})

@@ -80,7 +80,6 @@ class ImplicitObjective final : public Objective {
   double gradient(const Vertices& X, Vertices& G) override {
     const Faces& F = env_->rest.F();
     const Eigen::Index n = X.rows(), m = env_->rest.edges().rows(), nf = F.rows();
-    G.resize(n, 3);
     lengths_.resize(m);
     const bool gas = gas_ != nullptr;
     // edges and faces in two fixed halves, each into its own buffers (on two threads when
@@ -88,9 +87,10 @@ class ImplicitObjective final : public Objective {
     double energy_half[kHalves] = {}, six_half[kHalves] = {};
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
     for (int c = 0; c < kHalves; ++c) {
-      part_[c].setZero(n, 3);
+      Vertices& springs = c == 0 ? G : part_[c];  // the first half goes straight into G
+      springs.setZero(n, 3);
       const auto [e0, e1] = chunk_range(m, c, kHalves);
-      energy_half[c] = c_h_ > 0 ? edge_gradient<true>(X, part_[c], e0, e1) : edge_gradient<false>(X, part_[c], e0, e1);
+      energy_half[c] = c_h_ > 0 ? edge_gradient<true>(X, springs, e0, e1) : edge_gradient<false>(X, springs, e0, e1);
       if (gas) {
         gv_part_[c].setZero(n, 3);
         const auto [f0, f1] = chunk_range(nf, c, kHalves);
@@ -107,7 +107,6 @@ class ImplicitObjective final : public Objective {
     }
     const double* x = X.data();
     const double* xt = xt_->data();
-    const double* s0 = part_[0].data();
     const double* s1 = part_[1].data();
     const double* gv0 = gas ? gv_part_[0].data() : nullptr;
     const double* gv1 = gas ? gv_part_[1].data() : nullptr;
@@ -120,7 +119,7 @@ class ImplicitObjective final : public Objective {
         const Eigen::Index q = 3 * i + c;
         const double d = x[q] - xt[q];
         d2 += d * d;
-        g[q] = s0[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0);
+        g[q] = g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0);
       }
       inertia += mh2[i] * d2;
     }
@@ -197,7 +196,6 @@ class ImplicitObjective final : public Objective {
 
   void hessian_times(const Vertices& P, Vertices& out) override {
     const Eigen::Index n = P.rows(), m = env_->rest.edges().rows();
-    out.resize(n, 3);
     const double* p = P.data();
     const double* gl = gas_ ? grad_lin_.data() : nullptr;
     // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V: the second term in
@@ -205,10 +203,11 @@ class ImplicitObjective final : public Objective {
     double gp_half[kHalves] = {};
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
     for (int c = 0; c < kHalves; ++c) {
-      part_[c].setZero(n, 3);
+      Vertices& sum = c == 0 ? out : part_[c];  // the first half goes straight into out
+      sum.setZero(n, 3);
       const auto [e0, e1] = chunk_range(m, c, kHalves);
-      if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, part_[c], e0, e1) : edge_hessian_times<true, false>(P, part_[c], e0, e1);
-      else gas_ ? edge_hessian_times<false, true>(P, part_[c], e0, e1) : edge_hessian_times<false, false>(P, part_[c], e0, e1);
+      if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, sum, e0, e1) : edge_hessian_times<true, false>(P, sum, e0, e1);
+      else gas_ ? edge_hessian_times<false, true>(P, sum, e0, e1) : edge_hessian_times<false, false>(P, sum, e0, e1);
       if (gl) {
         const auto [v0, v1] = chunk_range(3 * n, c, kHalves);
         double gp = 0;
@@ -218,13 +217,12 @@ class ImplicitObjective final : public Objective {
     }
     const double s = gl ? dp_dv_ * (gp_half[0] + gp_half[1]) : 0.0;
     const double* mh2 = mh2_.data();
-    const double* s0 = part_[0].data();
     const double* s1 = part_[1].data();
     double* o = out.data();
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {
         const Eigen::Index q = 3 * i + c;
-        o[q] = mh2[i] * p[q] + s0[q] + s1[q] - (gl ? s * gl[q] : 0.0);
+        o[q] = mh2[i] * p[q] + o[q] + s1[q] - (gl ? s * gl[q] : 0.0);
       }
   }
 
