@@ -62,7 +62,8 @@ struct SimulationOptions {
   double inflow = 0.0;           ///< gas added, mol/s (isothermal gas only)
   /// Newton tolerance of the implicit step, relative to the largest force on a vertex.
   double implicit_tolerance = 1e-9;
-  /// Threads for the explicit integrators' passes over edges, faces and vertices: 0 picks all
+  /// Threads for the integrators' passes over edges, faces and vertices (the explicit steps, and
+  /// implicit Euler's gradient and Hessian products): 0 picks all
   /// hardware threads (at most 2) for meshes of 20000 edges or more, one thread below. The work
   /// is split into the same two halves whatever the count, so results do not depend on it.
   int threads = 0;
