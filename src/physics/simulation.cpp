@@ -34,9 +34,11 @@ std::pair<Eigen::Index, Eigen::Index> chunk_range(Eigen::Index n, int c, int chu
 ///   E(x) = 1/(2h²) (x − x̃)ᵀ M (x − x̃) + U(x) + 1/(2h) (x − x_n)ᵀ D (x − x_n),
 /// with x̃ = x_n + h v_n + h² M⁻¹ f_ext (gravity, buoyancy, drag, air damping, explicit) and D the
 /// edge damping at x_n. Its stationarity condition is backward Euler: M (v − v_n) = h f(x, v).
-/// Kept by the Simulation between steps, so its buffers are allocated once; every product is one
-/// pass over the edges (springs and damping together, from directions cached at linearize), one
-/// over the faces and two over the vertices; the preconditioner is block Jacobi (3×3 per vertex).
+/// Kept by the Simulation between steps, so its buffers are allocated once. A gradient is one
+/// pass over the edges, one over the faces and one over the vertices; a Hessian product is one
+/// over the edges (springs, damping and the gas's geometric stiffness, from what linearize cached)
+/// and one over the vertices (mass and the gas's rank-one term). Edges and faces run in two fixed
+/// halves, on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex).
 class ImplicitObjective final : public Objective {
  public:
   /// Sets up the step from x_n (#V by 3; it must stay in place until the step is taken), x̃, the
@@ -55,7 +57,8 @@ class ImplicitObjective final : public Objective {
     const Edges& E = env.rest.edges();
     un_.resize(E.rows(), 3);
     if (c_edge > 0) {
-      // three loops, so the square roots and divisions run without gathers in the way
+      // ê_n = (x_j − x_i) / L_n, with L_n the last check's lengths when they are at x_n (else
+      // measured here); the divisions in a loop of their own, without gathers in the way
       const int* ed = E.data();
       const double* x = x_n.data();
       double* u = un_.data();
