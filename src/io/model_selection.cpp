@@ -257,8 +257,9 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   }
   const double implicit_cost = implicit_step_cost * (s.duration / dt_implicit);
 
-  // Symplectic Euler at half the stability limit: piloted too (a slack envelope under sudden
-  // load wrinkles and pops under explicit integrators), against the finer implicit pilot.
+  // Symplectic Euler at half the stability limit: timed on the chosen mesh, and, only when that
+  // makes it the cheaper one, piloted too (a slack envelope under sudden load wrinkles and pops
+  // under explicit integrators), against the finer implicit pilot.
   std::string explicit_problem;
   auto symplectic = [&explicit_problem, &cache](Scene sc) {
     sc.solver.integrator = Integrator::SymplecticEuler;
@@ -269,7 +270,16 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     return sc;
   };
   const Scene explicit_scene = symplectic(s);
+  double explicit_cost = 0;
   if (explicit_problem.empty()) {
+    try {
+      explicit_cost = time_per_step(explicit_scene, cache.of(explicit_scene), 20) * (s.duration / explicit_scene.solver.dt);
+    } catch (const SolverDiverged&) {
+      explicit_problem = "diverged on the chosen mesh";
+    }
+  }
+  const bool explicit_piloted = explicit_problem.empty() && explicit_cost < implicit_cost;
+  if (explicit_piloted) {
     const Scene sp = symplectic(pilot);
     std::vector<SeriesSample> run;
     try {
@@ -284,18 +294,10 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       if (e > share + error0 / 2) explicit_problem = fmt("differed from the implicit pilot by %.2g in the pilot", e);
     }
   }
-  double explicit_cost = 0;
-  if (explicit_problem.empty()) {
-    try {
-      explicit_cost = time_per_step(explicit_scene, cache.of(explicit_scene), 20) * (s.duration / explicit_scene.solver.dt);
-    } catch (const SolverDiverged&) {
-      explicit_problem = "diverged on the chosen mesh";
-    }
-  }
 
   ModelAlternative imp{integrator_name(Integrator::ImplicitEuler), dt_implicit, implicit_cost, C * dt_implicit, false, true, ""};
   ModelAlternative sym{integrator_name(Integrator::SymplecticEuler), explicit_scene.solver.dt, explicit_cost, 0.0, false,
-                       explicit_problem.empty(), explicit_problem};
+                       explicit_problem.empty(), explicit_problem, explicit_piloted};
   const bool pick_implicit = !explicit_problem.empty() || implicit_cost <= explicit_cost;
   (pick_implicit ? imp : sym).chosen = true;
   c.alternatives = {imp, sym};
@@ -308,7 +310,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
                   (dt_implicit >= dt0 * (1 - 1e-12) ? " (capped at the pilot's dt)" : "") +
                   (explicit_problem.empty()
                        ? fmt("; predicted %.3g s against %.3g s for symplectic Euler at half its limit (dt %.3g)", implicit_cost,
-                             explicit_cost, explicit_scene.solver.dt)
+                             explicit_cost, explicit_scene.solver.dt) +
+                             (explicit_piloted ? "" : ", which was not piloted, being the slower")
                        : fmt("; predicted %.3g s; symplectic Euler at half its limit (dt %.3g) ", implicit_cost,
                              explicit_scene.solver.dt) +
                              explicit_problem);
@@ -332,7 +335,8 @@ std::string format_choice(const ModelChoice& c) {
   r += "  time: " + c.time_reason + "\n";
   for (const ModelAlternative& a : c.alternatives)
     r += "    " + std::string(a.chosen ? "* " : "  ") + a.integrator +
-         (a.usable ? fmt(" dt %.3g s: predicted wall time %.3g s\n", a.dt, a.predicted_wall_time)
+         (a.usable ? fmt(" dt %.3g s: predicted wall time %.3g s", a.dt, a.predicted_wall_time) +
+                         (a.piloted ? "\n" : " (not piloted)\n")
                    : fmt(" dt %.3g s: not usable, it ", a.dt) + a.problem + "\n");
   return r;
 }

@@ -95,6 +95,7 @@ std::string summary_json(const RunSummary& s) {
                       {"predicted_time_error", a.predicted_time_error},
                       {"usable", a.usable},
                       {"problem", a.problem},
+                      {"piloted", a.piloted},
                       {"chosen", a.chosen}});
     j["model"] = {{"tolerance", m.tolerance},
                   {"mesh", {{"level", m.level}, {"subdivide", m.subdivide}, {"predicted_error", m.predicted_mesh_error}, {"reason", m.mesh_reason}}},

@@ -44,6 +44,7 @@ struct ModelAlternative {
   bool chosen = false;
   bool usable = true;               ///< false: it failed in the pilot (see problem)
   std::string problem;              ///< why it is not usable, or ""
+  bool piloted = true;              ///< false: not run in a pilot, being the slower by its timed cost
 };
 
 struct ModelChoice {
