@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace balloon {
 namespace {
@@ -10,12 +11,16 @@ using Vec = Eigen::Map<Eigen::VectorXd>;
 
 Vec flat(Vertices& X) { return Vec(X.data(), X.size()); }
 
-double max_row_norm(const Vertices& G) {  // max_i |G_i|, one square root
+double max_row_norm(const Vertices& G) {  // max_i |G_i|, one square root; NaN if any row is not finite
   const double* g = G.data();
   double best = 0;
-  for (Eigen::Index i = 0; i < G.rows(); ++i)
-    best = std::max(best, g[3 * i] * g[3 * i] + g[3 * i + 1] * g[3 * i + 1] + g[3 * i + 2] * g[3 * i + 2]);
-  return std::sqrt(best);
+  bool finite = true;
+  for (Eigen::Index i = 0; i < G.rows(); ++i) {
+    const double r2 = g[3 * i] * g[3 * i] + g[3 * i + 1] * g[3 * i + 1] + g[3 * i + 2] * g[3 * i + 2];
+    finite = finite && std::isfinite(r2);
+    if (finite) best = std::max(best, r2);
+  }
+  return finite ? std::sqrt(best) : std::numeric_limits<double>::quiet_NaN();
 }
 
 void remove_mean(Vertices& P) { P.rowwise() -= P.colwise().mean(); }
@@ -85,7 +90,7 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
   Vertices& p = w.p;
   double fx = f.gradient(X, G);
   double gn = max_row_norm(G);  // of the current G, kept up to date below
-  const double g0 = std::max(gn, 1e-300);
+  const double g0 = std::isfinite(gn) ? std::max(gn, 1e-300) : 1.0;  // (no comparison with a NaN)
   for (res.iterations = 0; res.iterations < o.max_iterations; ++res.iterations) {
     if (!std::isfinite(gn)) break;
     if (gn <= o.gradient_tolerance) {

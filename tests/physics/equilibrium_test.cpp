@@ -3,9 +3,11 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/newton.hpp"
 #include "balloon/physics/potential.hpp"
 
 using namespace balloon;
@@ -109,4 +111,29 @@ TEST_CASE("An adiabatic fill expands less than an isothermal one and keeps p V^g
   CHECK(a.pressure * std::pow(a.volume, 1.4) == Approx(p0 * std::pow(env.rest_volume, 1.4)).epsilon(1e-12));
   // And it still balances the springs: the lattice law holds as well as it does isothermally.
   CHECK(a.gauge / lattice_gauge(a.stretch) == Approx(i.gauge / lattice_gauge(i.stretch)).epsilon(0.01));
+}
+
+namespace {
+/// A quadratic bowl ½|x|² whose gradient turns NaN on vertex 1: Newton must not call that converged.
+struct NanGradient final : Objective {
+  double value(const Vertices& X) override { return 0.5 * X.squaredNorm(); }
+  double gradient(const Vertices& X, Vertices& G) override {
+    G = X;
+    G(1, 2) = std::numeric_limits<double>::quiet_NaN();
+    return 0.5 * X.squaredNorm();
+  }
+  void linearize(const Vertices&) override {}
+  void hessian_times(const Vertices& P, Vertices& out) override { out = P; }
+  Eigen::VectorXd hessian_diagonal() override { return Eigen::VectorXd::Ones(9); }
+};
+}  // namespace
+
+TEST_CASE("Newton reports a gradient that is not finite as not converged", "[physics][newton]") {
+  NanGradient f;
+  Vertices X = Vertices::Zero(3, 3);  // at the bowl's minimum: every finite row is zero
+  NewtonOptions o;
+  o.gradient_tolerance = 1e-9;
+  const NewtonResult r = minimize_newton(f, X, o);
+  CHECK_FALSE(r.converged);
+  CHECK(std::isnan(r.gradient_norm));
 }
