@@ -135,15 +135,21 @@ class ImplicitObjective final : public Objective {
     const Eigen::VectorXd& rest = env_->rest.rest_lengths();
     const Eigen::Index n = X.rows(), m = E.rows();
     // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
-    // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken.
-    // Newton's convergence test is on the true gradient, so only the iteration count can change
-    // (level 5 at dt 1/240: 12% less time per step for 8% more Newton iterations).
-    if (Xl_.rows() == n) {
+    // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
+    // apart from a common translation (which changes none of it: it all depends on differences
+    // of positions), so a balloon that rises or drifts keeps it too. Newton's convergence test is
+    // on the true gradient, so only the iteration count can change (level 5 at dt 1/240: 12% less
+    // time per step for 8% more Newton iterations).
+    if (Xl_.rows() == n && n > 0) {
       const double limit = 1e-3 * min_rest_;
       const double* x = X.data();
       const double* xl = Xl_.data();
+      double shift[3] = {0, 0, 0};
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) shift[c] += x[3 * i + c] - xl[3 * i + c];
+      for (double& t : shift) t /= static_cast<double>(n);
       bool close = true;
-      for (Eigen::Index q = 0; q < 3 * n && close; ++q) close = std::abs(x[q] - xl[q]) <= limit;
+      for (Eigen::Index q = 0; q < 3 * n && close; ++q) close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
       if (close) return;
     }
     min_rest_ = rest.minCoeff();
