@@ -18,6 +18,7 @@ namespace balloon {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -160,7 +161,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     // (for a flat foil the volume's radius would be far too small); each subdivision halves h.
     const TriMesh& m0 = cache.of(s).rest;
     const double h = m0.rest_lengths().mean();
-    const double R = std::sqrt(surface_area(m0.V(), m0.F()) / (4.0 * 3.14159265358979323846));
+    const double R = std::sqrt(surface_area(m0.V(), m0.F()) / (4.0 * kPi));
     const double err0 = 0.376 * (h / R) * (h / R);
     int extra = 0;
     while (extra < 2 && err0 * std::pow(4.0, -extra) > share && scene.subdivide + extra < 4) ++extra;
@@ -232,7 +233,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       dt0 /= 2;
     }
   }
-  const double radius = std::cbrt(3.0 * env.rest_volume / (4.0 * 3.14159265358979323846));
+  const double radius = std::cbrt(3.0 * env.rest_volume / (4.0 * kPi));
   const double error0 = 2.0 * series_difference(coarse, half, radius);  // first order: e(dt0) = 2 |q(dt0) − q(dt0/2)|
   const double C = std::max(error0 / dt0, 1e-12);
   double dt_implicit = std::clamp(share / C, std::min(1e-5, dt0), dt0);
@@ -283,7 +284,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     const Scene sp = symplectic(pilot);
     std::vector<SeriesSample> run;
     try {
-      if (explicit_problem.empty()) run = sample_run(sp, cache.of(sp), dt0);
+      run = sample_run(sp, cache.of(sp), dt0);
     } catch (const SolverDiverged&) {
       explicit_problem = "diverged in the pilot";
     }

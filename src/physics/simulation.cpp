@@ -51,7 +51,6 @@ class ImplicitObjective final : public Objective {
     p_amb_ = p_ambient;
     xn_ = &x_n;
     xt_ = &x_tilde;
-    h_ = h;
     c_h_ = c_edge / h;
     mh2_ = (1.0 / (h * h)) * mass;
     const Edges& E = env.rest.edges();
@@ -74,7 +73,12 @@ class ImplicitObjective final : public Objective {
       for (Eigen::Index e = 0; e < E.rows(); ++e)
         for (int c = 0; c < 3; ++c) u[3 * e + c] *= inv[e];
     }
-    ref_ = x_n.colwise().mean().transpose();
+    // the vertex centroid, summed in a fixed order (an Eigen reduction into a member may take a
+    // vectorised path or not by the member's address, and round differently)
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (Eigen::Index i = 0; i < x_n.rows(); ++i)
+      for (int c = 0; c < 3; ++c) sum(c) += x_n.data()[3 * i + c];
+    ref_ = sum / static_cast<double>(x_n.rows());
     last_x_ = nullptr;
   }
 
@@ -350,12 +354,12 @@ class ImplicitObjective final : public Objective {
   const EnvelopeModel* env_ = nullptr;
   Vertices wv_;  // per edge, −(p − p_amb)(x_l − x_k)/6 at the linearisation
   const Gas* gas_ = nullptr;
-  double p_amb_ = 0, h_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0, min_rest_ = 0;
+  double p_amb_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0, min_rest_ = 0;
   const Vertices* xn_ = nullptr;
   const Vertices* xt_ = nullptr;
   Eigen::VectorXd mh2_, lateral_, along_, lengths_, inv_;  // along_ = k − lateral_; inv_: scratch
   Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
-  Vertices un_, u_, Xl_, grad_volume_, grad_lin_, scratch_;
+  Vertices un_, u_, Xl_, grad_lin_, scratch_;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
   const double* last_x_ = nullptr;  // storage of the last gradient()'s X
   static constexpr int kHalves = 2;  // edges, faces and vertices in two fixed halves
@@ -850,6 +854,10 @@ void Simulation::step() {
 }
 
 void Simulation::check_state(double h, bool finite, double V, double internal) {
+  // `internal` is the kinetic energy of the motion relative to the centroid. Numerical
+  // instability shows as this energy multiplying step after step (by (hω)² per step beyond the
+  // limit), or growing past any physical budget: the most the gas ever held (max p V = n R T for
+  // an isothermal gas) plus the springs' initial energy.
   if (!finite) diverge(h, "a coordinate or velocity became non-finite");
   // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
   // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must

@@ -348,51 +348,46 @@ TEST_CASE("The explicit integrators' fused passes apply -grad U, and one or two 
       CHECK(worst < 1e-9);
     }
   }
-  SECTION("two threads reproduce one thread bit for bit, with gravity, drag, wind and damping") {
-    if (!Simulation::threads_available())
-      WARN("built without OpenMP: both runs below are serial, so this section only checks the fixed halves");
-    for (Integrator method : {Integrator::ExplicitEuler, Integrator::SymplecticEuler, Integrator::VelocityVerlet}) {
-      Environment e;
-      e.wind = Eigen::Vector3d(2.0, 0.5, 0.0);
-      Vertices out[2];
-      for (int threads : {1, 2}) {
-        SimulationOptions o;
-        o.integrator = method;
-        o.dt = 2e-6;
-        o.edge_damping = 0.0005;
-        o.air_damping = 0.1;
-        o.threads = threads;
-        Simulation sim(env, gas, e, o);
-        sim.set_state(X0, Vertices::Zero(X0.rows(), 3));
-        for (int s = 0; s < 300; ++s) sim.step();
-        out[threads - 1] = sim.positions();
-      }
-      INFO(integrator_name(method));
-      CHECK((out[0] - out[1]).cwiseAbs().maxCoeff() == 0.0);
-      CHECK((out[0] - X0).cwiseAbs().maxCoeff() > 0.0);  // it moved
-    }
-  }
-  SECTION("implicit Euler: two threads reproduce one thread bit for bit (Newton's passes in fixed halves)") {
-    Environment e;
-    e.wind = Eigen::Vector3d(2.0, 0.5, 0.0);
+  // One run of `steps` steps from X0 with wind, edge and air damping, on 1 and on 2 threads:
+  // the final positions and Newton iteration counts.
+  struct Runs {
     Vertices out[2];
     int newton[2] = {0, 0};
+  };
+  auto on_one_and_two_threads = [&](Integrator method, double dt, int steps) {
+    Environment e;
+    e.wind = Eigen::Vector3d(2.0, 0.5, 0.0);
+    Runs r;
     for (int threads : {1, 2}) {
       SimulationOptions o;
-      o.integrator = Integrator::ImplicitEuler;
-      o.dt = 2e-3;
+      o.integrator = method;
+      o.dt = dt;
       o.edge_damping = 0.0005;
       o.air_damping = 0.1;
       o.threads = threads;
       Simulation sim(env, gas, e, o);
       sim.set_state(X0, Vertices::Zero(X0.rows(), 3));
-      for (int s = 0; s < 25; ++s) sim.step();
-      out[threads - 1] = sim.positions();
-      newton[threads - 1] = sim.implicit_newton_iterations();
+      for (int s = 0; s < steps; ++s) sim.step();
+      r.out[threads - 1] = sim.positions();
+      r.newton[threads - 1] = sim.implicit_newton_iterations();
     }
-    CHECK(newton[0] == newton[1]);
-    CHECK(newton[0] > 25);  // Newton did work on every step
-    CHECK((out[0] - out[1]).cwiseAbs().maxCoeff() == 0.0);
-    CHECK((out[0] - X0).cwiseAbs().maxCoeff() > 0.0);
+    return r;
+  };
+  SECTION("two threads reproduce one thread bit for bit, with gravity, drag, wind and damping") {
+    if (!Simulation::threads_available())
+      WARN("built without OpenMP: both runs below are serial, so this section only checks the fixed halves");
+    for (Integrator method : {Integrator::ExplicitEuler, Integrator::SymplecticEuler, Integrator::VelocityVerlet}) {
+      const Runs r = on_one_and_two_threads(method, 2e-6, 300);
+      INFO(integrator_name(method));
+      CHECK((r.out[0] - r.out[1]).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((r.out[0] - X0).cwiseAbs().maxCoeff() > 0.0);  // it moved
+    }
+  }
+  SECTION("implicit Euler: two threads reproduce one thread bit for bit (Newton's passes in fixed halves)") {
+    const Runs r = on_one_and_two_threads(Integrator::ImplicitEuler, 2e-3, 25);
+    CHECK(r.newton[0] == r.newton[1]);
+    CHECK(r.newton[0] > 25);  // Newton did work on every step
+    CHECK((r.out[0] - r.out[1]).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((r.out[0] - X0).cwiseAbs().maxCoeff() > 0.0);
   }
 }
