@@ -1,5 +1,19 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, not whatever python3 is first on PATH
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# Every Catch2 binary is registered through this: one CTest entry per test case, each run with
+# `-w NoTests` so that an entry whose filter matches nothing fails instead of passing (Catch2 2.13
+# exits 0 on "No test cases matched"). tests.coverage below checks that each case is run by
+# exactly one entry. Extra arguments are PROPERTIES for the entries.
+set(BALLOON_CATCH_BINARIES "")
+function(balloon_catch_tests target)
+  catch_discover_tests(${target} EXTRA_ARGS -w NoTests ${ARGN})
+  set(BALLOON_CATCH_BINARIES ${BALLOON_CATCH_BINARIES} $<TARGET_FILE:${target}> PARENT_SCOPE)
+endfunction()
 
 # One test binary per area keeps link time low; Catch2's main (with floating-point traps) is shared.
 add_library(balloon_test_main STATIC main.cpp support/test_meshes.cpp)
@@ -18,7 +32,7 @@ add_executable(geometry_tests
 )
 target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry balloon_physics)
 target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})
-catch_discover_tests(geometry_tests
+balloon_catch_tests(geometry_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -36,7 +50,7 @@ target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geom
 target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
 target_compile_definitions(io_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The corpus tests exit 77 when ../shared/meshes/real is absent: CTest reports them skipped.
-catch_discover_tests(io_tests
+balloon_catch_tests(io_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}" SKIP_RETURN_CODE 77)
 
 add_executable(physics_tests
@@ -47,7 +61,7 @@ add_executable(physics_tests
 )
 target_link_libraries(physics_tests PRIVATE balloon_test_main balloon_physics balloon_geometry)
 target_compile_options(physics_tests PRIVATE ${BALLOON_WARNINGS})
-catch_discover_tests(physics_tests)
+balloon_catch_tests(physics_tests)
 
 # The command line, exercised as a user would (exit codes, messages).
 add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh
@@ -59,9 +73,14 @@ add_test(NAME cli.bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cli_t
 add_test(NAME cli.full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh $<TARGET_FILE:balloon>)
 set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)
 if(TARGET balloon_bullet_peer)
-  add_test(NAME tools.bullet_peer COMMAND balloon_bullet_peer 2)
-  set_tests_properties(tools.bullet_peer PROPERTIES PASS_REGULAR_EXPRESSION "implicit Euler, 2 s settled +0.00417 +1.0000000")
+  # implicit Euler settled for 2 s holds the static solver's volume to 1e-7
+  add_test(NAME tools.bullet_peer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.sh
+    "implicit Euler, 2 s settled +0.00417 +(1.0000000|0.9999999)" -- $<TARGET_FILE:balloon_bullet_peer> 2)
 endif()
 add_test(NAME tools.edge_kernels COMMAND balloon_edge_kernels 3)  # the alternatives' forces match the kernel's
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
   $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})
+
+# Each test case of each Catch2 binary is run by exactly one CTest entry, and no entry runs none.
+add_test(NAME tests.coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_coverage.py
+  ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})

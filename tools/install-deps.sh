@@ -7,7 +7,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
   libembree-dev libtbb-dev libassimp-dev
   catch2 libcli11-dev nlohmann-json3-dev
-  gnuplot-nox libpng-dev
+  gnuplot-nox libpng-dev python3
   clang-14 libfuzzer-14-dev libbullet-dev
 )
 SUDO=""

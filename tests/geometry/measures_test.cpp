@@ -88,7 +88,7 @@ TEST_CASE("Translating a mesh by (0, 0, 1e4) changes its volume by less than 1e-
   }
 }
 
-TEST_CASE("The area vector of a closed mesh vanishes; flipping negates the volume", "[measures]") {
+TEST_CASE("The area vector of a closed mesh vanishes and flipping negates the volume", "[measures]") {
   for (const auto& [name, s] : fixtures()) {
     DYNAMIC_SECTION(name) {
       const MeshMeasures m = measure(s.V, s.F);

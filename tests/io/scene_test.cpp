@@ -14,7 +14,7 @@
 using namespace balloon;
 namespace fs = std::filesystem;
 
-TEST_CASE("An empty scene is the default scene; printing and re-reading changes nothing", "[scene]") {
+TEST_CASE("An empty scene is the default scene, and printing and re-reading changes nothing", "[scene]") {
   const Scene s = parse_scene("{}", "empty.json");
   const Scene d = default_scene();
   CHECK(s.mesh == d.mesh);
@@ -154,7 +154,7 @@ TEST_CASE("drag.area auto picks the projection for a convex balloon and the silh
   fs::remove_all(out);
 }
 
-TEST_CASE("envelope.subdivide splits every face of the scene mesh in four; out-of-range values are refused", "[io][scene]") {
+TEST_CASE("envelope.subdivide splits every face of the scene mesh in four, and out-of-range values are refused", "[io][scene]") {
   Scene s = parse_scene(R"({"envelope": {"mesh": "icosphere:1", "subdivide": 2}})", "sub.json");
   const TriMesh m = scene_mesh(s);
   CHECK(m.num_faces() == 80 * 16);

@@ -60,7 +60,7 @@ TEST_CASE("Pressure force equals -dU/dx by central differences", "[physics][forc
   CHECK(worst < 1e-5 * scale);
 }
 
-TEST_CASE("Spring force equals -dU/dx; the full gradient and Hessian products agree with differences", "[physics][forces]") {
+TEST_CASE("Spring force equals -dU/dx, and the full gradient and Hessian products agree with differences", "[physics][forces]") {
   const EnvelopeModel env = make_envelope(icosphere(2, 0.15), 0.003, Material{});
   const Gas gas = helium(1.2);
   Potential U(env, &gas, 101325.0);

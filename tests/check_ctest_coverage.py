@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+"""Every Catch2 test case is run by exactly one CTest entry, and every entry runs at least one.
+
+Usage: check_ctest_coverage.py BUILD_DIR BINARY [BINARY ...]
+
+catch_discover_tests turns each test name into a CTest entry whose argument is the name used as
+a Catch2 filter. A name that CMake or Catch2 reads differently (a ';' splits it into two list
+items, a leading '~' negates it, '*' is a wildcard, ...) gives an entry whose filter matches
+nothing, or another test too. This asks each entry's own command which cases it selects
+(the same arguments plus --list-test-names-only) and compares with each binary's full list.
+"""
+import collections
+import json
+import os
+import subprocess
+import sys
+
+
+def listed(command):
+    """Names of the test cases a Catch2 command line selects."""
+    out = subprocess.run(command + ["--list-test-names-only"], stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, check=False).stdout
+    return [line for line in out.splitlines() if line.strip()]
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__)
+        return 2
+    build = sys.argv[1]
+    binaries = {os.path.realpath(b) for b in sys.argv[2:]}
+    shown = subprocess.run(["ctest", "--show-only=json-v1"], cwd=build, stdout=subprocess.PIPE,
+                           text=True, check=True).stdout
+    entries = json.loads(shown)["tests"]
+    runs = collections.defaultdict(collections.Counter)  # binary -> test case -> entries
+    problems = []
+    for entry in entries:
+        command = entry.get("command") or []
+        if not command or os.path.realpath(command[0]) not in binaries:
+            continue
+        args = command[1:]
+        if "-w" not in args and "--warn" not in args:
+            problems.append(f"entry '{entry['name']}' does not pass '-w NoTests': a filter that "
+                            "matches nothing would pass")
+        # drop the reporter/output arguments (empty strings when unset): they do not select
+        selected = listed([command[0]] + [a for a in args if a])
+        if not selected:
+            problems.append(f"entry '{entry['name']}' runs no test case")
+        for name in selected:
+            runs[os.path.realpath(command[0])][name] += 1
+    cases = 0
+    for binary in sorted(binaries):
+        if not os.path.exists(binary):
+            problems.append(f"{binary} is missing")
+            continue
+        every = listed([binary])
+        cases += len(every)
+        if not every:
+            problems.append(f"{binary} lists no test case")
+        for name in every:
+            count = runs[binary][name]
+            if count != 1:
+                problems.append(f"{os.path.basename(binary)}: '{name}' is run by {count} CTest "
+                                "entries (want exactly 1)")
+        for name in runs[binary]:
+            if name not in every:
+                problems.append(f"{os.path.basename(binary)}: an entry runs '{name}', which the "
+                                "binary does not list")
+    for p in problems:
+        print("FAIL", p)
+    print(f"{cases} test cases in {len(binaries)} binaries, "
+          f"{sum(sum(c.values()) for c in runs.values())} runs by CTest entries, "
+          f"{len(problems)} problems")
+    return 1 if problems or cases == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
