@@ -1,0 +1,385 @@
+#include "physics/implicit_objective.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "balloon/physics/forces.hpp"
+#include "physics/simulation_internal.hpp"
+
+namespace balloon {
+
+using detail::chunk_range;
+
+void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n,
+                                   const Vertices& x_tilde, const Eigen::VectorXd& mass, double h, double c_edge,
+                                   const double* lengths_n, int threads, const ImplicitDissipation& dissipation) {
+  env_ = &env;
+  threads_ = threads;
+  gas_ = gas;
+  p_amb_ = p_ambient;
+  xn_ = &x_n;
+  xt_ = &x_tilde;
+  h_ = h;
+  c_h_ = c_edge / h;
+  mh2_ = (1.0 / (h * h)) * mass;
+  if (dissipation.air > 0) {
+    mc_ = (dissipation.air / h) * mass;  // (c_air / h) m_i
+    mass_diag_ = mh2_ + mc_;
+  } else {
+    mc_.resize(0);
+    mass_diag_ = mh2_;
+  }
+  kd_ = dissipation.drag;
+  wind_ = dissipation.wind;
+  const Edges& E = env.rest.edges();
+  un_.resize(E.rows(), 3);
+  if (c_edge > 0) {
+    // ê_n = (x_j − x_i) / L_n, with L_n the last check's lengths when they are at x_n (else
+    // measured here); the divisions in a loop of their own, without gathers in the way
+    const int* ed = E.data();
+    const double* x = x_n.data();
+    double* u = un_.data();
+    inv_.resize(E.rows());
+    double* inv = inv_.data();
+    for (Eigen::Index e = 0; e < E.rows(); ++e) {
+      const int i = ed[2 * e], j = ed[2 * e + 1];
+      for (int c = 0; c < 3; ++c) u[3 * e + c] = x[3 * j + c] - x[3 * i + c];
+      if (!lengths_n) inv[e] = std::sqrt(u[3 * e] * u[3 * e] + u[3 * e + 1] * u[3 * e + 1] + u[3 * e + 2] * u[3 * e + 2]);
+    }
+    const double* L = lengths_n ? lengths_n : inv;
+    for (Eigen::Index e = 0; e < E.rows(); ++e) inv[e] = 1.0 / L[e];
+    for (Eigen::Index e = 0; e < E.rows(); ++e)
+      for (int c = 0; c < 3; ++c) u[3 * e + c] *= inv[e];
+  }
+  // the vertex centroid, summed in a fixed order (an Eigen reduction into a member may take a
+  // vectorised path or not by the member's address, and round differently)
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (Eigen::Index i = 0; i < x_n.rows(); ++i)
+    for (int c = 0; c < 3; ++c) sum(c) += x_n.data()[3 * i + c];
+  ref_ = sum / static_cast<double>(x_n.rows());
+  last_x_ = nullptr;
+}
+
+Eigen::Vector3d ImplicitObjective::drag_velocity(const Vertices& X) const {
+  const double* x = X.data();
+  const double* xn = xn_->data();
+  const double* w = env_->weight.data();
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    for (int c = 0; c < 3; ++c) s(c) += w[i] * (x[3 * i + c] - xn[3 * i + c]);
+  return s / h_ - wind_;
+}
+
+double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
+  const Faces& F = env_->rest.F();
+  const Eigen::Index n = X.rows(), m = env_->rest.edges().rows(), nf = F.rows();
+  lengths_.resize(m);
+  const bool gas = gas_ != nullptr;
+  // edges and faces in two fixed halves, each into its own buffers (on two threads when
+  // threads_ = 2; the same sums either way)
+  double energy_half[kHalves] = {}, six_half[kHalves] = {};
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (int c = 0; c < kHalves; ++c) {
+    Vertices& springs = c == 0 ? G : part_[c];  // the first half goes straight into G
+    springs.setZero(n, 3);
+    const auto [e0, e1] = chunk_range(m, c, kHalves);
+    energy_half[c] = c_h_ > 0 ? edge_gradient<true>(X, springs, e0, e1) : edge_gradient<false>(X, springs, e0, e1);
+    if (gas) {
+      gv_part_[c].setZero(n, 3);
+      const auto [f0, f1] = chunk_range(nf, c, kHalves);
+      six_half[c] = volume_gradient_range(F, X, ref_, f0, f1, gv_part_[c]);
+    }
+  }
+  double energy = energy_half[0] + energy_half[1];
+  double gauge = 0;
+  have_volume_ = gas;
+  if (gas) {
+    volume_ = (six_half[0] + six_half[1]) / 6.0;
+    energy += gas_->energy(volume_) + p_amb_ * volume_;
+    gauge = gas_->pressure(volume_) - p_amb_;  // ∂U/∂x = −(p − p_amb) ∇V
+  }
+  const double* x = X.data();
+  const double* xt = xt_->data();
+  const double* s1 = part_[1].data();
+  const double* gv0 = gas ? gv_part_[0].data() : nullptr;
+  const double* gv1 = gas ? gv_part_[1].data() : nullptr;
+  const double* mh2 = mh2_.data();
+  double* g = G.data();
+  double inertia = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double d2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index q = 3 * i + c;
+      const double d = x[q] - xt[q];
+      d2 += d * d;
+      g[q] = g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0);
+    }
+    inertia += mh2[i] * d2;
+  }
+  if (mc_.size() > 0 || kd_ > 0) energy += dissipation_gradient(X, G);
+  last_x_ = X.data();
+  return energy + 0.5 * inertia;
+}
+
+double ImplicitObjective::dissipation_gradient(const Vertices& X, Vertices& G) const {
+  // air: (c_air / 2h) Σ m_i |x_i − x_n,i|², gradient (c_air / h) m_i (x_i − x_n,i) = c_air m_i v_i;
+  // drag: h (k_d / 6) |u|³, gradient w_i ½ k_d |u| u (the drag force on the balloon, spread by mass)
+  const Eigen::Index n = X.rows();
+  const double* x = X.data();
+  const double* xn = xn_->data();
+  const double* w = env_->weight.data();
+  double* g = G.data();
+  double energy = 0;
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  if (kd_ > 0) {
+    const Eigen::Vector3d u = drag_velocity(X);
+    const double speed = u.norm();
+    energy += h_ * kd_ / 6.0 * speed * speed * speed;
+    f = 0.5 * kd_ * speed * u;
+  }
+  const double* mc = mc_.size() > 0 ? mc_.data() : nullptr;
+  double air = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index q = 3 * i + c;
+      double gq = w[i] * f(c);
+      if (mc) {
+        const double d = x[q] - xn[q];
+        air += mc[i] * d * d;
+        gq += mc[i] * d;
+      }
+      g[q] += gq;
+    }
+  return energy + 0.5 * air;
+}
+
+void ImplicitObjective::linearize(const Vertices& X) {
+  const Edges& E = env_->rest.edges();
+  const Eigen::VectorXd& rest = env_->rest.rest_lengths();
+  const Eigen::Index n = X.rows(), m = E.rows();
+  // The drag's rank-three term depends on the mean velocity, which a common translation
+  // changes: it is linearised afresh every time (one pass over the vertices).
+  if (kd_ > 0) u_lin_ = drag_velocity(X);
+  // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
+  // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
+  // apart from a common translation (which changes none of it: it all depends on differences
+  // of positions), so a balloon that rises or drifts keeps it too. Newton's convergence test is
+  // on the true gradient, so only the iteration count can change (level 5 at dt 1/240: 12% less
+  // time per step for 8% more Newton iterations).
+  if (Xl_.rows() == n && n > 0) {
+    const double limit = 1e-3 * min_rest_;
+    const double* x = X.data();
+    const double* xl = Xl_.data();
+    double shift[3] = {0, 0, 0};
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) shift[c] += x[3 * i + c] - xl[3 * i + c];
+    for (double& t : shift) t /= static_cast<double>(n);
+    bool close = true;
+    for (Eigen::Index q = 0; q < 3 * n && close; ++q) close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
+    if (close) return;
+  }
+  min_rest_ = rest.minCoeff();
+  Xl_ = X;
+  u_.resize(m, 3);
+  lateral_.resize(m);
+  along_.resize(m);
+  blocks_.setZero(n, 9);
+  const int* ed = E.data();
+  const double* x = X.data();
+  const double* kk = env_->stiffness.data();
+  const double* r = rest.data();
+  const double* un = un_.data();
+  double* u = u_.data();
+  double* blk = blocks_.data();
+  for (Eigen::Index e = 0; e < m; ++e) {
+    const int i = ed[2 * e], j = ed[2 * e + 1];
+    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+    const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double ue[3] = {dx / L, dy / L, dz / L};
+    for (int c = 0; c < 3; ++c) u[3 * e + c] = ue[c];
+    lateral_(e) = kk[e] * (1.0 - r[e] / L);
+    along_(e) = kk[e] - lateral_(e);
+    // preconditioner block: k ê êᵀ + max(k (1 − L0/L), 0) (I − ê êᵀ) + (c/h) ê_n ê_nᵀ
+    const double lat = std::max(lateral_(e), 0.0), a = kk[e] - lat;
+    double B[9];
+    for (int rr = 0; rr < 3; ++rr)
+      for (int c = 0; c < 3; ++c) B[3 * rr + c] = a * ue[rr] * ue[c] + (rr == c ? lat : 0.0);
+    if (c_h_ > 0)
+      for (int rr = 0; rr < 3; ++rr)
+        for (int c = 0; c < 3; ++c) B[3 * rr + c] += c_h_ * un[3 * e + rr] * un[3 * e + c];
+    for (int q = 0; q < 9; ++q) {
+      blk[9 * i + q] += B[q];
+      blk[9 * j + q] += B[q];
+    }
+  }
+  if (gas_) {
+    grad_lin_.setZero(n, 3);
+    const double V = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_lin_) / 6.0;
+    gauge_ = gas_->pressure(V) - p_amb_;
+    dp_dv_ = gas_->dpressure_dvolume(V);
+    // −(p − p_amb) ∇²V in edge blocks: wv_e × p_j on i and −wv_e × p_i on j.
+    volume_hessian_edge_vectors(env_->rest, X, -gauge_, wv_);
+  }
+  inverse_blocks_.resize(n, 9);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Matrix3d B = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(blocks_.row(i).data());
+    B.diagonal().array() += mass_diag_(i);
+    if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));  // dp/dV < 0: adds
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()) = B.inverse();
+  }
+}
+
+void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
+  const Eigen::Index n = P.rows(), m = env_->rest.edges().rows();
+  const double* p = P.data();
+  const double* gl = gas_ ? grad_lin_.data() : nullptr;
+  // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V: the second term in
+  // the edge pass, the first (rank one) from ∇Vᵀ P, taken over the vertices on the way.
+  double gp_half[kHalves] = {};
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+  for (int c = 0; c < kHalves; ++c) {
+    Vertices& sum = c == 0 ? out : part_[c];  // the first half goes straight into out
+    sum.setZero(n, 3);
+    const auto [e0, e1] = chunk_range(m, c, kHalves);
+    if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, sum, e0, e1) : edge_hessian_times<true, false>(P, sum, e0, e1);
+    else gas_ ? edge_hessian_times<false, true>(P, sum, e0, e1) : edge_hessian_times<false, false>(P, sum, e0, e1);
+    if (gl) {
+      const auto [v0, v1] = chunk_range(3 * n, c, kHalves);
+      double gp = 0;
+      for (Eigen::Index q = v0; q < v1; ++q) gp += gl[q] * p[q];
+      gp_half[c] = gp;
+    }
+  }
+  const double s = gl ? dp_dv_ * (gp_half[0] + gp_half[1]) : 0.0;
+  const double* mh2 = mass_diag_.data();  // m/h² (+ c_air m / h)
+  const double* s1 = part_[1].data();
+  double* o = out.data();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Index q = 3 * i + c;
+      o[q] = mh2[i] * p[q] + o[q] + s1[q] - (gl ? s * gl[q] : 0.0);
+    }
+  if (kd_ > 0) {
+    // the drag: H_ij = (k_d |u| / 2h) w_i w_j (I + û ûᵀ), so (H P)_i = w_i (k_d |u| / 2h)(s + û (û·s))
+    // with s = Σ_j w_j p_j (zero at u = 0, where |u|³ is flat to second order)
+    const double* w = env_->weight.data();
+    Eigen::Vector3d sw = Eigen::Vector3d::Zero();
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) sw(c) += w[i] * p[3 * i + c];
+    const double speed = u_lin_.norm();
+    if (speed > 0) {
+      const Eigen::Vector3d uh = u_lin_ / speed;
+      const Eigen::Vector3d t = (0.5 * kd_ * speed / h_) * (sw + uh * uh.dot(sw));
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) o[3 * i + c] += w[i] * t(c);
+    }
+  }
+}
+
+Eigen::VectorXd ImplicitObjective::hessian_diagonal() {
+  Eigen::VectorXd d(3 * inverse_blocks_.rows());
+  for (Eigen::Index i = 0; i < inverse_blocks_.rows(); ++i)
+    for (int k = 0; k < 3; ++k) d(3 * i + k) = blocks_(i, 4 * k) + mass_diag_(i);
+  return d;
+}
+
+void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
+  const Eigen::Index n = r.rows();
+  z.resize(n, 3);
+  const double* rr = r.data();
+  const double* b = inverse_blocks_.data();
+  double* zz = z.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double* B = b + 9 * i;
+    const double r0 = rr[3 * i], r1 = rr[3 * i + 1], r2 = rr[3 * i + 2];
+    zz[3 * i] = B[0] * r0 + B[1] * r1 + B[2] * r2;
+    zz[3 * i + 1] = B[3] * r0 + B[4] * r1 + B[5] * r2;
+    zz[3 * i + 2] = B[6] * r0 + B[7] * r1 + B[8] * r2;
+  }
+}
+
+/// Springs and edge damping: adds their gradient to G, writes L_e to lengths_, returns
+/// their energy ½ k (L − L0)² + (c / 2h) (ê_n·(Δx_j − Δx_i))², Δx = x − x_n.
+template <bool kDamped>
+double ImplicitObjective::edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin, Eigen::Index end) {
+  const Edges& E = env_->rest.edges();
+  const int* ed = E.data();
+  const double* x = X.data();
+  const double* xn = xn_->data();
+  const double* r = env_->rest.rest_lengths().data();
+  const double* kk = env_->stiffness.data();
+  const double* un = un_.data();
+  double* g = G.data();
+  double* len = lengths_.data();
+  const double ch = c_h_;
+  double energy = 0;
+  for (Eigen::Index e = begin; e < end; ++e) {
+    const int i = ed[2 * e], j = ed[2 * e + 1];
+    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+    const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+    len[e] = L;
+    const double s = L - r[e];
+    energy += 0.5 * kk[e] * s * s;
+    const double t = kk[e] * s / L;  // ∂U/∂x_j = k (L − L0) ê
+    double gx = t * dx, gy = t * dy, gz = t * dz;
+    if constexpr (kDamped) {
+      const double q = un[3 * e] * ((x[3 * j] - xn[3 * j]) - (x[3 * i] - xn[3 * i])) +
+                       un[3 * e + 1] * ((x[3 * j + 1] - xn[3 * j + 1]) - (x[3 * i + 1] - xn[3 * i + 1])) +
+                       un[3 * e + 2] * ((x[3 * j + 2] - xn[3 * j + 2]) - (x[3 * i + 2] - xn[3 * i + 2]));
+      energy += 0.5 * ch * q * q;
+      gx += ch * q * un[3 * e];
+      gy += ch * q * un[3 * e + 1];
+      gz += ch * q * un[3 * e + 2];
+    }
+    g[3 * j] += gx; g[3 * j + 1] += gy; g[3 * j + 2] += gz;
+    g[3 * i] -= gx; g[3 * i + 1] -= gy; g[3 * i + 2] -= gz;
+  }
+  return energy;
+}
+
+/// H_e dp = k (ê·dp) ê + k (1 − L0/L)(dp − (ê·dp) ê) + (c/h)(ê_n·dp) ê_n, added to out, and
+/// with gas the edge's share of −(p − p_amb) ∇²V P.
+template <bool kDamped, bool kGas>
+void ImplicitObjective::edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin, Eigen::Index end) const {
+  const Edges& E = env_->rest.edges();
+  const int* ed = E.data();
+  const double* p = P.data();
+  const double* u = u_.data();
+  const double* un = un_.data();
+  const double* lat = lateral_.data();
+  const double* al = along_.data();
+  const double* wv = wv_.data();
+  const double ch = c_h_;
+  double* o = out.data();
+  for (Eigen::Index e = begin; e < end; ++e) {
+    const int i = ed[2 * e], j = ed[2 * e + 1];
+    const double px = p[3 * j] - p[3 * i], py = p[3 * j + 1] - p[3 * i + 1], pz = p[3 * j + 2] - p[3 * i + 2];
+    const double ux = u[3 * e], uy = u[3 * e + 1], uz = u[3 * e + 2];
+    const double a = al[e] * (ux * px + uy * py + uz * pz);
+    double hx = a * ux + lat[e] * px, hy = a * uy + lat[e] * py, hz = a * uz + lat[e] * pz;
+    if constexpr (kDamped) {
+      const double b = ch * (un[3 * e] * px + un[3 * e + 1] * py + un[3 * e + 2] * pz);
+      hx += b * un[3 * e];
+      hy += b * un[3 * e + 1];
+      hz += b * un[3 * e + 2];
+    }
+    double ix = -hx, iy = -hy, iz = -hz;
+    if constexpr (kGas) {
+      const double wx = wv[3 * e], wy = wv[3 * e + 1], wz = wv[3 * e + 2];
+      const double* pi = p + 3 * i;
+      const double* pj = p + 3 * j;
+      ix += wy * pj[2] - wz * pj[1];
+      iy += wz * pj[0] - wx * pj[2];
+      iz += wx * pj[1] - wy * pj[0];
+      hx -= wy * pi[2] - wz * pi[1];
+      hy -= wz * pi[0] - wx * pi[2];
+      hz -= wx * pi[1] - wy * pi[0];
+    }
+    o[3 * j] += hx; o[3 * j + 1] += hy; o[3 * j + 2] += hz;
+    o[3 * i] += ix; o[3 * i + 1] += iy; o[3 * i + 2] += iz;
+  }
+}
+
+}  // namespace balloon

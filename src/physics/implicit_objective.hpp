@@ -1,0 +1,99 @@
+#pragma once
+/// \file implicit_objective.hpp
+/// Internal: the implicit (backward) Euler step as a minimisation, on flat arrays.
+///
+/// The step from (x_n, v_n) over h is the minimiser over the new positions x of the incremental
+/// potential
+///   E(x) = 1/(2h²) |x − x̃|²_M + U(x) + (1/2h) (x − x_n)ᵀ D (x − x_n)
+///          + (c_air / 2h) |x − x_n|²_M + h (k_d / 6) |u(x)|³,
+/// with
+///   x̃ = x_n + h v_n + h² M⁻¹ f_ext          f_ext: gravity and buoyancy at x_n (explicit),
+///   U                                        springs, gas and ambient pressure (potential.hpp),
+///   D                                        edge damping along the edge directions at x_n,
+///   c_air                                    air damping (1/s): dissipation ½ c_air m |v|²,
+///   u(x) = Σ_i w_i (x_i − x_n,i) / h − wind  the balloon's velocity through the air, w_i = m_i/M,
+///   k_d = C_d ρ_air A⊥                       drag, with A⊥ and ρ_air held at x_n for the step:
+///                                            dissipation (1/6) k_d |u|³ of the mean velocity.
+/// Its stationarity condition is backward Euler, M (v − v_n) = h f(x, v) with v = (x − x_n)/h:
+/// springs, gas, edge damping (directions at x_n), air damping and drag (at the new velocity)
+/// are implicit; gravity and buoyancy (volume and air density at x_n) are explicit.
+///
+/// A gradient is one pass over the edges, one over the faces and one over the vertices; a
+/// Hessian product is one pass over the edges (springs, damping and the gas's geometric
+/// stiffness, from what linearize cached) and one over the vertices (mass, air damping, the
+/// gas's rank-one term and the drag's rank-three term). Edges and faces run in two fixed halves,
+/// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex).
+
+#include <Eigen/Core>
+
+#include "balloon/physics/envelope.hpp"
+#include "balloon/physics/gas.hpp"
+#include "balloon/physics/newton.hpp"
+
+namespace balloon {
+
+/// The velocity-dependent forces of the step, as dissipation potentials of the new velocity.
+struct ImplicitDissipation {
+  double air = 0;   ///< c_air, 1/s
+  double drag = 0;  ///< k_d = C_d ρ_air A⊥, kg/m (0: no drag)
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();  ///< m/s
+};
+
+class ImplicitObjective final : public Objective {
+ public:
+  /// Sets up the step from x_n (#V by 3; it must stay in place until the step is taken), x̃
+  /// (#V by 3), the vertex masses m_i (#V), h > 0 and the edge damping c_edge (N s/m).
+  /// `lengths_n`, when not null, holds the #E edge lengths at x_n. `gas` may be null (popped).
+  /// `threads` is 1 or 2. `env.weight` spreads the drag.
+  void begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n,
+                  const Vertices& x_tilde, const Eigen::VectorXd& mass, double h, double c_edge,
+                  const double* lengths_n, int threads, const ImplicitDissipation& dissipation = {});
+
+  double value(const Vertices& X) override { return gradient(X, scratch_); }
+  double gradient(const Vertices& X, Vertices& G) override;
+  void linearize(const Vertices& X) override;
+  void hessian_times(const Vertices& P, Vertices& out) override;
+  Eigen::VectorXd hessian_diagonal() override;  // not used by Newton: precondition() is block Jacobi
+  bool has_preconditioner() const override { return true; }
+  void precondition(const Vertices& r, Vertices& z) override;
+
+  /// True when the last gradient() was taken at X's storage: its edge lengths (#E) and, with
+  /// gas, enclosed volume then belong to X (Newton's last evaluation is at the point it returns).
+  bool evaluated_at(const Vertices& X) const { return last_x_ != nullptr && last_x_ == X.data(); }
+  Eigen::VectorXd& lengths() { return lengths_; }
+  bool have_volume() const { return have_volume_; }
+  double volume() const { return volume_; }
+
+ private:
+  template <bool kDamped>
+  double edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin, Eigen::Index end);
+  template <bool kDamped, bool kGas>
+  void edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin, Eigen::Index end) const;
+  /// Adds the gradient of the air damping and drag terms to G; returns their energy.
+  double dissipation_gradient(const Vertices& X, Vertices& G) const;
+  /// u(X) = Σ w_i (x_i − x_n,i) / h − wind.
+  Eigen::Vector3d drag_velocity(const Vertices& X) const;
+
+  const EnvelopeModel* env_ = nullptr;
+  Vertices wv_;  // per edge, −(p − p_amb)(x_l − x_k)/6 at the linearisation
+  const Gas* gas_ = nullptr;
+  double p_amb_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0, min_rest_ = 0, h_ = 0;
+  const Vertices* xn_ = nullptr;
+  const Vertices* xt_ = nullptr;
+  Eigen::VectorXd mh2_, mc_, mass_diag_, lateral_, along_, lengths_, inv_;  // along_ = k − lateral_; inv_: scratch
+  double kd_ = 0;                                      // drag k_d
+  // mh2_ = m/h², mc_ = c_air m/h (empty without air damping), mass_diag_ = their sum
+  Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d u_lin_ = Eigen::Vector3d::Zero();   // u at the linearisation
+  Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
+  Vertices un_, u_, Xl_, grad_lin_, scratch_;
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
+  const double* last_x_ = nullptr;  // storage of the last gradient()'s X
+  static constexpr int kHalves = 2;  // edges, faces and vertices in two fixed halves
+  int threads_ = 1;                  // 1 or 2: the halves on one thread or two
+  Vertices part_[kHalves], gv_part_[kHalves];  // per half: springs (or H P), ∇V
+  double volume_ = 0;
+  bool have_volume_ = false;
+};
+
+}  // namespace balloon
