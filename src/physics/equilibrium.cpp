@@ -67,12 +67,17 @@ EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& ga
       (scaling_slope(U, X0, c, mid) < 0 ? lo : hi) = mid;
     }
   } else {
-    // Under-filled: shrink instead.
-    for (int step = 0; step < 2000; ++step) {
+    // Under-filled: shrink instead. With gas the slope −3 p0 V0 / s + … falls without bound as
+    // s → 0, so this brackets; a failure is reported all the same.
+    bool bracketed = false;
+    for (int step = 0; step < 2000 && !bracketed; ++step) {
       lo = hi / 1.01;
-      if (scaling_slope(U, X0, c, lo) <= 0) break;
-      hi = lo;
+      if (scaling_slope(U, X0, c, lo) <= 0) bracketed = true;
+      else hi = lo;
     }
+    if (!bracketed)
+      throw SolverDiverged("no static equilibrium: the envelope keeps shrinking below 1/400 of its rest size "
+                           "(the gas, " + std::to_string(gas.moles) + " mol, cannot hold it open); use more gas");
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
       (scaling_slope(U, X0, c, mid) < 0 ? lo : hi) = mid;
@@ -87,7 +92,7 @@ EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& ga
   EquilibriumResult r;
   PotentialObjective f(U);
   NewtonOptions no;
-  no.remove_translation = true;
+  no.remove_rigid_motion = true;
   no.max_iterations = options.max_iterations;
   double scale = spring_force_scale(envelope, X);
   for (int round = 0; round < 3; ++round) {

@@ -162,6 +162,19 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // The drag's rank-three term depends on the mean velocity, which a common translation
   // changes: it is linearised afresh every time (one pass over the vertices).
   if (kd_ > 0) u_lin_ = drag_velocity(X);
+  coarse_ = mc_.size() > 0 || kd_ > 0;
+  if (coarse_) {
+    // The translation block Tᵀ H T (T: the same unit move of every vertex): mass and air damping
+    // Σ (m/h² + c_air m/h), and the drag's (k_d |u| / 2h)(I + û ûᵀ) (Σ w = 1); springs, damping
+    // along edges and the gas do not resist a translation.
+    Eigen::Matrix3d C = mass_diag_.sum() * Eigen::Matrix3d::Identity();
+    const double speed = u_lin_.norm();
+    if (kd_ > 0 && speed > 0) {
+      const Eigen::Vector3d uh = u_lin_ / speed;
+      C += (0.5 * kd_ * speed / h_) * (Eigen::Matrix3d::Identity() + uh * uh.transpose());
+    }
+    coarse_inverse_ = C.inverse();
+  }
   // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
   // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
   // apart from a common translation (which changes none of it: it all depends on differences
@@ -291,12 +304,23 @@ void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
   const double* rr = r.data();
   const double* b = inverse_blocks_.data();
   double* zz = z.data();
+  // With air damping or drag, a coarse correction on the translation: T (Tᵀ H T)⁻¹ Tᵀ r, added
+  // (so the preconditioner stays symmetric positive definite). Block Jacobi alone sees the
+  // springs' stiffness on every vertex and barely moves the whole balloon, whose resistance
+  // is only its mass and the dissipation; without them the step's translation is x̃'s exactly.
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  if (coarse_) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) sum(c) += rr[3 * i + c];
+    t = coarse_inverse_ * sum;
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     const double* B = b + 9 * i;
     const double r0 = rr[3 * i], r1 = rr[3 * i + 1], r2 = rr[3 * i + 2];
-    zz[3 * i] = B[0] * r0 + B[1] * r1 + B[2] * r2;
-    zz[3 * i + 1] = B[3] * r0 + B[4] * r1 + B[5] * r2;
-    zz[3 * i + 2] = B[6] * r0 + B[7] * r1 + B[8] * r2;
+    zz[3 * i] = B[0] * r0 + B[1] * r1 + B[2] * r2 + t(0);
+    zz[3 * i + 1] = B[3] * r0 + B[4] * r1 + B[5] * r2 + t(1);
+    zz[3 * i + 2] = B[6] * r0 + B[7] * r1 + B[8] * r2 + t(2);
   }
 }
 

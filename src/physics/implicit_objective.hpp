@@ -22,7 +22,8 @@
 /// Hessian product is one pass over the edges (springs, damping and the gas's geometric
 /// stiffness, from what linearize cached) and one over the vertices (mass, air damping, the
 /// gas's rank-one term and the drag's rank-three term). Edges and faces run in two fixed halves,
-/// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex).
+/// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex), plus a coarse
+/// correction on the whole balloon's translation when air damping or drag is on.
 
 #include <Eigen/Core>
 
@@ -85,6 +86,8 @@ class ImplicitObjective final : public Objective {
   // mh2_ = m/h², mc_ = c_air m/h (empty without air damping), mass_diag_ = their sum
   Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d u_lin_ = Eigen::Vector3d::Zero();   // u at the linearisation
+  bool coarse_ = false;                                // the translation's coarse correction is on
+  Eigen::Matrix3d coarse_inverse_ = Eigen::Matrix3d::Identity();  // (Tᵀ H T)⁻¹
   Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
   Vertices un_, u_, Xl_, grad_lin_, scratch_;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;

@@ -27,12 +27,33 @@ void Simulation::implicit_step(double h) {
   ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
   const Eigen::VectorXd& mass = vertex_mass_;
-  // Gravity, buoyancy, drag and air damping at x_n, spread over the vertices by mass (the volume
-  // at X_ is the last check's, unless X_ has moved since).
+  // Gravity and buoyancy at x_n, spread over the vertices by mass (the volume at X_ is the last
+  // check's, unless X_ has moved since): explicit. Air damping and drag enter the objective as
+  // dissipation potentials of the new velocity (implicit_objective.hpp), with the drag's
+  // k_d = C_d ρ_air A⊥ held at x_n: A⊥ along the velocity through the air at x_n, or along the
+  // predicted one when the balloon starts the step at rest in still air.
   const double V0 = w.volume_state == steps_state_ ? w.volume : enclosed_volume(X_, env_.rest.F());
   const Eigen::Vector3d centroid = mass_centroid(X_);
-  const Eigen::Vector3d whole = whole_force(X_, centroid, Vel_.transpose() * env_.weight, V0);
-  // x̃ = x_n + h v_n + h² M⁻¹ f_ext, and the largest |f_ext|² or |m v / h|² on a vertex
+  const Eigen::Vector3d f_ext = gravity_buoyancy(centroid, V0);
+  const Eigen::Vector3d v_mean = Vel_.transpose() * env_.weight;
+  ImplicitDissipation dissipation;
+  dissipation.air = opt_.air_damping;
+  dissipation.wind = envr_.wind;
+  Eigen::Vector3d drag_n = Eigen::Vector3d::Zero();  // the drag at v_n (for the tolerance's scale)
+  if (envr_.drag_coefficient > 0 && drag_) {
+    const Eigen::Vector3d u_n = v_mean - envr_.wind;
+    const double m_total = env_.total_mass + (popped() ? 0.0 : gas_.mass());
+    const Eigen::Vector3d u_pred = u_n + (h / m_total) * f_ext;
+    const Eigen::Vector3d dir = u_n.squaredNorm() > 0 ? u_n : u_pred;
+    if (dir.squaredNorm() > 0) {
+      last_drag_area_ = drag_->area(X_, env_.rest.F(), dir.normalized(), V0);
+      const double rho = envr_.ambient.at(centroid.z()).density;
+      dissipation.drag = envr_.drag_coefficient * rho * last_drag_area_;
+      drag_n = drag_force(envr_.drag_coefficient, rho, u_n, last_drag_area_);
+    }
+  }
+  // x̃ = x_n + h v_n + h² M⁻¹ f_ext, and the largest |f|² or |m v / h|² on a vertex, with f the
+  // external, air damping and drag forces at v_n
   w.x_tilde.resize(n, 3);
   const double* x = X_.data();
   const double* v = Vel_.data();
@@ -44,8 +65,9 @@ void Simulation::implicit_step(double h) {
     double f2 = 0, p2 = 0;
     for (int c = 0; c < 3; ++c) {
       const Eigen::Index q = 3 * i + c;
-      const double f = wt[i] * whole(c) - air * mass(i) * v[q];
-      xt[q] = x[q] + h * v[q] + (h * h) * f * inv_mass_(i);
+      const double fe = wt[i] * f_ext(c);
+      xt[q] = x[q] + h * v[q] + (h * h) * fe * inv_mass_(i);
+      const double f = fe + wt[i] * drag_n(c) - air * mass(i) * v[q];
       f2 += f * f;
       p2 += v[q] * v[q];
     }
@@ -55,7 +77,8 @@ void Simulation::implicit_step(double h) {
   // check's while X_ has not moved since
   const bool lengths_current = w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
   w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure, X_, w.x_tilde,
-                         mass, h, opt_.edge_damping, lengths_current ? lengths_.data() : nullptr, threads_);
+                         mass, h, opt_.edge_damping, lengths_current ? lengths_.data() : nullptr, threads_,
+                         dissipation);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
   // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.
@@ -74,7 +97,37 @@ void Simulation::implicit_step(double h) {
   NewtonOptions no;
   no.gradient_tolerance = opt_.implicit_tolerance * std::max(scale, 1e-300);
   no.max_iterations = 50;
-  w.X = w.x_tilde;  // the explicit prediction is a good start
+  // The start: x̃ with the whole balloon's translation solved for exactly. Springs, edge damping
+  // and the gas do not move the centre of mass, so its backward Euler step is the 3-vector
+  // equation M (V − V̂)/h + c_air M V + ½ k_d |V − wind| (V − wind) = 0, V̂ = v̄_n + h f_ext / M
+  // (x̃'s own mean velocity), solved here by Newton in three unknowns; the motion relative to
+  // the centre of mass keeps x̃'s, with air damping's factor 1 / (1 + h c_air).
+  {
+    const double m_total = vertex_mass_.sum();
+    const Eigen::Vector3d v_hat = v_mean + (h / m_total) * f_ext;
+    Eigen::Vector3d V = v_hat;
+    if (air > 0 || dissipation.drag > 0) {
+      for (int it = 0; it < 30; ++it) {
+        const Eigen::Vector3d u = V - envr_.wind;
+        const double speed = u.norm();
+        const Eigen::Vector3d R = (m_total / h) * (V - v_hat) + air * m_total * V + 0.5 * dissipation.drag * speed * u;
+        Eigen::Matrix3d J = (m_total / h + air * m_total) * Eigen::Matrix3d::Identity();
+        if (speed > 0) J += 0.5 * dissipation.drag * (speed * Eigen::Matrix3d::Identity() + u * u.transpose() / speed);
+        const Eigen::Vector3d dV = J.inverse() * R;
+        V -= dV;
+        if (dV.norm() <= 1e-14 * std::max(V.norm(), 1e-300)) break;
+      }
+    }
+    const Eigen::Vector3d shift = h * (V - v_hat);
+    const double relative = 1.0 / (1.0 + h * air) - 1.0;
+    w.X.resize(n, 3);
+    double* xs = w.X.data();
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        xs[q] = xt[q] + shift(c) + (air > 0 ? h * relative * (v[q] - v_mean(c)) : 0.0);
+      }
+  }
   const NewtonResult r = minimize_newton(w.objective, w.X, no, &w.newton);
   newton_iterations_ += r.iterations;
   cg_iterations_ += r.cg_iterations;

@@ -1,5 +1,7 @@
 #include "balloon/physics/newton.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,11 +25,42 @@ double max_row_norm(const Vertices& G) {  // max_i |G_i|, one square root; NaN i
   return finite ? std::sqrt(best) : std::numeric_limits<double>::quiet_NaN();
 }
 
-void remove_mean(Vertices& P) { P.rowwise() -= P.colwise().mean(); }
+/// The orthogonal projection onto the complement of the rigid motions at X: an orthonormal
+/// basis of the 3 translations and the 3 rotations ω × (x_i − c) (Gram–Schmidt), removed from P.
+class RigidProjector {
+ public:
+  void set(const Vertices& X) {
+    const Eigen::Index n = X.rows();
+    const Eigen::RowVector3d c = X.colwise().mean();
+    count_ = 0;
+    for (int k = 0; k < 6; ++k) {
+      Vertices b = Vertices::Zero(n, 3);
+      if (k < 3) {
+        b.col(k).setOnes();
+      } else {
+        const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k - 3);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          const Eigen::Vector3d r = (X.row(i) - c).transpose();
+          b.row(i) = axis.cross(r).transpose();
+        }
+      }
+      for (int j = 0; j < count_; ++j) b -= (basis_[j].array() * b.array()).sum() * basis_[j];
+      const double norm = b.norm();
+      if (norm > 1e-12 * std::sqrt(static_cast<double>(n))) basis_[count_++] = b / norm;  // (a line: 5 modes)
+    }
+  }
+  void apply(Vertices& P) const {
+    for (int j = 0; j < count_; ++j) P -= (basis_[j].array() * P.array()).sum() * basis_[j];
+  }
+
+ private:
+  Vertices basis_[6];
+  int count_ = 0;
+};
 
 /// Preconditioned CG on H p = −g; returns the number of iterations.
 int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int max_iter,
-               bool remove_translation, NewtonWorkspace& w) {
+               const RigidProjector* rigid, NewtonWorkspace& w) {
   const bool own = f.has_preconditioner();
   Eigen::VectorXd& inv = w.inv_diag;
   if (!own) {
@@ -38,6 +71,7 @@ int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int
   auto precondition = [&](Vertices& r, Vertices& z) {
     if (own) f.precondition(r, z);
     else flat(z) = inv.cwiseProduct(flat(r));
+    if (rigid) rigid->apply(z);
   };
 
   p.setZero(G.rows(), 3);
@@ -48,7 +82,7 @@ int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int
   r = -G;
   z.resize(G.rows(), 3);
   Hd.resize(G.rows(), 3);
-  if (remove_translation) remove_mean(r);
+  if (rigid) rigid->apply(r);
   precondition(r, z);
   d = z;
   double rz = flat(r).dot(flat(z));
@@ -56,7 +90,7 @@ int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int
   int it = 0;
   for (; it < max_iter; ++it) {
     f.hessian_times(d, Hd);
-    if (remove_translation) remove_mean(Hd);
+    if (rigid) rigid->apply(Hd);
     const double dHd = flat(d).dot(flat(Hd));
     if (!(dHd > 0)) {
       if (it == 0) flat(p) = flat(z);  // negative curvature at once: preconditioned descent
@@ -74,7 +108,7 @@ int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int
     flat(d) = flat(z) + (rz_new / rz) * flat(d);
     rz = rz_new;
   }
-  if (remove_translation) remove_mean(p);
+  if (rigid) rigid->apply(p);
   return it;
 }
 
@@ -88,6 +122,7 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
   Vertices& Gt = w.Gt;
   Vertices& Xt = w.Xt;
   Vertices& p = w.p;
+  RigidProjector rigid;
   double fx = f.gradient(X, G);
   double gn = max_row_norm(G);  // of the current G, kept up to date below
   const double g0 = std::isfinite(gn) ? std::max(gn, 1e-300) : 1.0;  // (no comparison with a NaN)
@@ -99,11 +134,12 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
     }
     f.linearize(X);
     const double eta = std::min(0.5, std::sqrt(gn / g0));
-    res.cg_iterations += solve_step(f, G, p, eta, o.max_cg_iterations, o.remove_translation, w);
+    if (o.remove_rigid_motion) rigid.set(X);
+    res.cg_iterations += solve_step(f, G, p, eta, o.max_cg_iterations, o.remove_rigid_motion ? &rigid : nullptr, w);
     double slope = flat(G).dot(flat(p));
     if (!(slope < 0)) {  // not a descent direction: fall back to steepest descent
       p = -G;
-      if (o.remove_translation) remove_mean(p);
+      if (o.remove_rigid_motion) rigid.apply(p);
       slope = flat(G).dot(flat(p));
       const double scale = gn > 0 ? 1e-3 / gn : 0.0;
       p *= scale;

@@ -1,5 +1,6 @@
 #include "balloon/physics/equilibrium.hpp"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <iostream>
@@ -94,7 +95,7 @@ TEST_CASE("Under a growing fill the gauge pressure peaks near lambda = 2", "[phy
   CHECK(last_lambda > best_lambda);  // past the peak the gauge falls while the balloon grows
 }
 
-TEST_CASE("An adiabatic fill expands less than an isothermal one and keeps p V^gamma", "[physics][equilibrium]") {
+TEST_CASE("An adiabatic fill expands less than an isothermal one, to the volume an isothermal gas at its pressure holds", "[physics][equilibrium]") {
   const EnvelopeModel env = party_balloon(2);
   const Gas iso = filled(env, 2.0);
   Gas adi = iso;
@@ -107,8 +108,16 @@ TEST_CASE("An adiabatic fill expands less than an isothermal one and keeps p V^g
   CHECK(a.gradient_norm <= 1e-9 * a.force_scale);
   CHECK(a.stretch > 1.0);
   CHECK(a.stretch < i.stretch);  // expanding cools the gas: less pressure, less stretch
+  // A second method: the springs feel only the pressure at their shape, not the gas law, so an
+  // isothermal gas holding the adiabatic law's pressure p0 (V0 / V)^1.4 (written out here) at
+  // the adiabatic equilibrium volume V must balance at that same volume.
   const double p0 = iso.pressure(env.rest_volume);
-  CHECK(a.pressure * std::pow(a.volume, 1.4) == Approx(p0 * std::pow(env.rest_volume, 1.4)).epsilon(1e-12));
+  const double p_adiabatic = p0 * std::pow(env.rest_volume / a.volume, 1.4);
+  Gas same = iso;
+  same.moles = p_adiabatic * a.volume / (kGasConstant * same.temperature);
+  const EquilibriumResult b = solve_equilibrium(env, same, kAmbient);
+  INFO("adiabatic V " << a.volume << ", isothermal at the same pressure V " << b.volume);
+  CHECK(b.volume == Approx(a.volume).epsilon(1e-7));
   // And it still balances the springs: the lattice law holds as well as it does isothermally.
   CHECK(a.gauge / lattice_gauge(a.stretch) == Approx(i.gauge / lattice_gauge(i.stretch)).epsilon(0.01));
 }
@@ -136,4 +145,79 @@ TEST_CASE("Newton reports a gradient that is not finite as not converged", "[phy
   const NewtonResult r = minimize_newton(f, X, o);
   CHECK_FALSE(r.converged);
   CHECK(std::isnan(r.gradient_norm));
+}
+
+namespace {
+struct PotentialObjective final : Objective {
+  Potential& U;
+  explicit PotentialObjective(Potential& u) : U(u) {}
+  double value(const Vertices& X) override { return U.energy(X); }
+  double gradient(const Vertices& X, Vertices& G) override { return U.gradient(X, G); }
+  void linearize(const Vertices& X) override { U.linearize(X); }
+  void hessian_times(const Vertices& P, Vertices& out) override { U.hessian_times(P, out); }
+  Eigen::VectorXd hessian_diagonal() override {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * U.envelope().rest.num_vertices());
+    U.add_hessian_diagonal(d);
+    return d;
+  }
+};
+}  // namespace
+
+TEST_CASE("Newton with rigid motions removed takes steps that neither translate nor turn", "[physics][equilibrium][newton]") {
+  // An icosphere stretched into an ellipsoid and sheared, so no symmetry cancels a rotation,
+  // then inflated: U is flat along the three translations and three rotations. Each step p
+  // must have Σ p_i = 0 and Σ (x_i − c) × p_i = 0 (orthogonal to ω × (x − c) for every ω).
+  TriMesh ico = icosphere(2, kR0);
+  Vertices V = ico.V();
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    V(i, 0) = 1.6 * V(i, 0) + 0.4 * V(i, 1);
+    V(i, 2) = 0.7 * V(i, 2) + 0.2 * V(i, 0);
+  }
+  Material m;
+  m.k = kK;
+  const EnvelopeModel env = make_envelope(TriMesh(V, ico.F()), 0.003, m);
+  const Gas gas = filled(env, 2.0);
+  Potential U(env, &gas, kAmbient);
+  PotentialObjective f(U);
+  for (bool remove : {false, true}) {
+    Vertices X = 1.1 * V;
+    const Vertices X0 = X;
+    NewtonOptions o;
+    o.max_iterations = 1;  // one step
+    o.remove_rigid_motion = remove;
+    minimize_newton(f, X, o);
+    const Vertices p = X - X0;
+    const Eigen::RowVector3d c = X0.colwise().mean();
+    Eigen::Vector3d turn = Eigen::Vector3d::Zero();
+    for (Eigen::Index i = 0; i < X.rows(); ++i)
+      turn += (X0.row(i) - c).transpose().cross(p.row(i).transpose());
+    const Eigen::Vector3d shift = p.colwise().sum().transpose();
+    const double scale = p.norm() * (X0.rowwise() - c).norm();
+    INFO((remove ? "removed" : "kept") << ": |sum p| " << shift.norm() << ", |sum r x p| " << turn.norm() << " against "
+                                       << scale);
+    REQUIRE(p.norm() > 0);
+    if (remove) {
+      CHECK(shift.norm() < 1e-12 * p.norm() * std::sqrt(double(X.rows())));
+      CHECK(turn.norm() < 1e-12 * scale);
+    } else {
+      CHECK(turn.norm() > 1e-6 * scale);  // the check can tell: without the projection it turns
+    }
+  }
+}
+
+TEST_CASE("The static solver converges on an asymmetric envelope with its centroid in place", "[physics][equilibrium]") {
+  TriMesh ico = icosphere(2, kR0);
+  Vertices V = ico.V();
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    V(i, 0) = 1.6 * V(i, 0) + 0.4 * V(i, 1);
+    V(i, 2) = 0.7 * V(i, 2) + 0.2 * V(i, 0);
+  }
+  Material m;
+  m.k = kK;
+  const EnvelopeModel env = make_envelope(TriMesh(V, ico.F()), 0.003, m);
+  const EquilibriumResult r = solve_equilibrium(env, filled(env, 2.0), kAmbient);
+  REQUIRE(r.converged);
+  CHECK(r.gradient_norm <= 1e-9 * r.force_scale);
+  const Eigen::RowVector3d c0 = V.colwise().mean(), c = r.X.colwise().mean();
+  CHECK((c - c0).norm() < 1e-12);
 }

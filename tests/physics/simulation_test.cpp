@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
@@ -119,7 +120,9 @@ TEST_CASE("Undamped explicit Euler gains energy at every dt", "[physics][dynamic
   }
 }
 
-TEST_CASE("With no external force, momentum stays zero and isothermal pV stays nRT", "[physics][dynamics]") {
+// (The pressure is computed as n R T / V, so a check of p V = n R T would hold by construction:
+// the gas law is checked where it acts, in the static solver's fixtures and energy conservation.)
+TEST_CASE("With no external force, momentum stays zero", "[physics][dynamics]") {
   const EnvelopeModel env = balloon_model(2, 350);
   const Gas gas = fill(env, 3.0);
   SimulationOptions o;
@@ -129,8 +132,7 @@ TEST_CASE("With no external force, momentum stays zero and isothermal pV stays n
   o.dt = 0.1 * limit;
   o.edge_damping = 0.002;
   Simulation sim = breathing(env, gas, o);
-  const double nRT = gas.moles * kGasConstant * gas.temperature;
-  double worst_p = 0, worst_pv = 0, scale_p = 0;
+  double worst_p = 0, scale_p = 0;
   for (int s = 0; s < 3000; ++s) {
     sim.step();
     const Diagnostics d = sim.diagnostics();
@@ -139,14 +141,10 @@ TEST_CASE("With no external force, momentum stays zero and isothermal pV stays n
       mv += (env.mass(i) + gas.mass() * env.weight(i)) * sim.velocities().row(i).norm();
     worst_p = std::max(worst_p, d.momentum.norm());
     scale_p = std::max(scale_p, mv);
-    // p from the gas law, V measured from the mesh independently.
-    const double V = enclosed_volume(sim.positions(), env.rest.F());
-    worst_pv = std::max(worst_pv, std::abs(d.pressure * V / nRT - 1.0));
   }
   INFO("worst |momentum| " << worst_p << " against sum m|v| " << scale_p);
   CHECK(scale_p > 0);
   CHECK(worst_p < 1e-12 * scale_p);
-  CHECK(worst_pv < 1e-12);
 }
 
 TEST_CASE("A damped dynamic run settles to the static equilibrium volume within 1e-6", "[physics][dynamics]") {
@@ -181,32 +179,53 @@ TEST_CASE("A damped dynamic run settles to the static equilibrium volume within 
   }
 }
 
-TEST_CASE("A stiff balloon released in still air reaches the analytic terminal velocity within 1%", "[physics][dynamics]") {
-  // Helium in a stiff envelope: lift (ρ V − m) g balances drag ½ C_d ρ v² π r².
+TEST_CASE("A stiff balloon released in still air reaches the analytic terminal velocity", "[physics][dynamics]") {
+  // Helium in a stiff envelope: lift (ρ V − m) g balances drag ½ C_d ρ v² π r². Gravity, buoyancy
+  // and drag act on every vertex in proportion to its mass, so the rising balloon keeps its static
+  // shape: V and r come from the static solver, the rest from the formula written out here.
   const EnvelopeModel env = balloon_model(2, 20000, 0.004);
   Gas gas = fill(env, 1.05);
   gas.molar_mass = 0.0040026;
+  const double V = solve_equilibrium(env, gas, kAmbient).volume;
+  const double rho = 1.225, g = 9.80665, cd = 0.47, pi = 3.14159265358979323846;
+  const double r = std::cbrt(3.0 * V / (4.0 * pi));
+  const double lift = (rho * V - env.total_mass - gas.moles * 0.0040026) * g;
+  REQUIRE(lift > 0);
+  const double v_terminal = std::sqrt(2.0 * lift / (cd * rho * pi * r * r));
   Environment e;
-  e.ambient.constant = AirState{kAmbient, 288.15, 1.225};
-  e.drag_coefficient = 0.47;
+  e.ambient.constant = AirState{kAmbient, 288.15, rho};
+  e.drag_coefficient = cd;
   SimulationOptions o;
   o.integrator = Integrator::ImplicitEuler;
   o.dt = 2e-3;
   o.edge_damping = 0.1;
   Simulation sim(env, gas, e, o);
-  for (int s = 0; s < 3000; ++s) sim.step();  // 6 s: many time constants
+  for (int s = 0; s < 3000; ++s) sim.step();  // 6 s: many time constants (τ = v_t / g ≈ 0.2 s)
   const Diagnostics d = sim.diagnostics();
-  const double rho = 1.225, g = kStandardGravity;
-  const double lift = (rho * d.volume - env.total_mass - gas.mass()) * g;
-  REQUIRE(lift > 0);
-  const double area = equal_volume_sphere_area(d.volume);
-  const double v_terminal = std::sqrt(2.0 * lift / (0.47 * rho * area));
-  INFO("terminal velocity: simulated " << d.velocity.z() << " m/s, analytic " << v_terminal << " m/s");
-  CHECK(d.velocity.z() == Approx(v_terminal).epsilon(0.01));
+  INFO(std::setprecision(9) << "terminal velocity: simulated " << d.velocity.z() << " m/s, analytic "
+                            << v_terminal << " m/s; volume " << d.volume << ", static " << V);
+  // measured: agreement to 2e-8 (the run's volume matches the static one to 1e-8)
+  CHECK(d.velocity.z() == Approx(v_terminal).epsilon(1e-6));
   CHECK(std::abs(d.velocity.x()) < 1e-6);
 }
 
-TEST_CASE("An inflow run pops at the most stretched edge", "[physics][dynamics][pop]") {
+namespace {
+/// The largest L/L0 over the edges, and its edge, computed here from positions.
+double largest_stretch(const EnvelopeModel& env, const Vertices& X, int* edge = nullptr) {
+  const Edges& E = env.rest.edges();
+  double best = 0;
+  for (int e = 0; e < E.rows(); ++e) {
+    const double s = (X.row(E(e, 1)) - X.row(E(e, 0))).norm() / env.rest.rest_lengths()(e);
+    if (s > best) {
+      best = s;
+      if (edge) *edge = e;
+    }
+  }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("An inflow run pops at the most stretched edge, the first step past pop_stretch", "[physics][dynamics][pop]") {
   const EnvelopeModel env = balloon_model(2, 350);
   Gas gas = fill(env, 1.0);
   SimulationOptions o;
@@ -217,35 +236,60 @@ TEST_CASE("An inflow run pops at the most stretched edge", "[physics][dynamics][
   o.pop_stretch = 1.8;
   Simulation sim(env, gas, isolated(), o);
   int steps = 0;
+  double stretch_before = 0;  // the largest stretch after the step before the pop
   while (!sim.popped() && steps < 5000) {
+    stretch_before = largest_stretch(env, sim.positions());
     sim.step();
     ++steps;
   }
   REQUIRE(sim.popped());
   const PopEvent& ev = *sim.pop_event();
-  // Independently: the edge with the largest L/L0 at the pop.
-  const Edges& E = env.rest.edges();
   int best = -1;
-  double best_stretch = 0;
-  for (int e = 0; e < E.rows(); ++e) {
-    const double s = (sim.positions().row(E(e, 1)) - sim.positions().row(E(e, 0))).norm() / env.rest.rest_lengths()(e);
-    if (s > best_stretch) {
-      best_stretch = s;
-      best = e;
-    }
-  }
+  const double best_stretch = largest_stretch(env, sim.positions(), &best);
+  const Edges& E = env.rest.edges();
   // The pop edge is the most stretched one, up to rounding: on this symmetric icosphere several
   // edges tie to the last digits, and L > best·L0 (the survey's test) and L/L0 > best (this one)
   // may round a tie either way.
   const double pop_edge_stretch =
       (sim.positions().row(E(ev.edge, 1)) - sim.positions().row(E(ev.edge, 0))).norm() / env.rest.rest_lengths()(ev.edge);
   INFO(std::setprecision(17) << "pop edge " << ev.edge << " at " << pop_edge_stretch << "; the largest: edge " << best
-                             << " at " << best_stretch);
+                             << " at " << best_stretch << "; before the pop step " << stretch_before);
   CHECK(pop_edge_stretch >= best_stretch * (1.0 - 1e-12));
-  CHECK(ev.stretch == Approx(best_stretch));
-  CHECK(ev.stretch > 1.8);
-  CHECK(ev.strain == Approx(ev.stretch - 1.0));
-  CHECK(ev.time == Approx(sim.time()));
+  CHECK(ev.stretch == Approx(best_stretch).epsilon(1e-12));
+  CHECK(ev.strain == Approx(best_stretch - 1.0).epsilon(1e-12));
+  // it popped on the first step that passed 1.8: before it, no edge had
+  CHECK(best_stretch > 1.8);
+  CHECK(stretch_before <= 1.8);
+  CHECK(ev.time == Approx(steps * o.dt).epsilon(1e-12));
+  const Eigen::Vector3d mid = 0.5 * (sim.positions().row(E(ev.edge, 0)) + sim.positions().row(E(ev.edge, 1))).transpose();
+  CHECK((ev.position - mid).norm() < 1e-12);
+}
+
+TEST_CASE("After a pop the gas pushes no more: a damped envelope relaxes to its rest shape", "[physics][dynamics][pop]") {
+  // With the gas force gone only the springs act, so the damped envelope comes back to its rest
+  // lengths, stretched nowhere, and encloses at most its rest volume (it may crumple: a spring
+  // net without gas has slack shapes too); had the gas kept pushing, it would stay inflated.
+  const EnvelopeModel env = balloon_model(2, 350);
+  Gas gas = fill(env, 1.0);
+  SimulationOptions o;
+  o.integrator = Integrator::ImplicitEuler;
+  o.dt = 2e-3;
+  o.edge_damping = 0.05;
+  o.air_damping = 20.0;
+  o.inflow = 2.0;
+  o.pop_stretch = 1.8;
+  Simulation sim(env, gas, isolated(), o);
+  for (int s = 0; s < 5000 && !sim.popped(); ++s) sim.step();
+  REQUIRE(sim.popped());
+  const double V_pop = enclosed_volume(sim.positions(), env.rest.F());
+  for (int s = 0; s < 2000; ++s) sim.step();  // 4 s: many damping times (1 / c_air = 0.05 s)
+  const double V = enclosed_volume(sim.positions(), env.rest.F());
+  const double stretch = largest_stretch(env, sim.positions());
+  INFO("volume at the pop " << V_pop << ", 4 s later " << V << ", rest " << env.rest_volume << "; largest stretch "
+                            << stretch);
+  CHECK(V_pop > 4.0 * env.rest_volume);
+  CHECK(V < 1.001 * env.rest_volume);
+  CHECK(stretch < 1.001);
 }
 
 TEST_CASE("Explicit Euler at 10x its stability limit stops with the divergence message", "[physics][dynamics]") {
@@ -389,5 +433,114 @@ TEST_CASE("The explicit integrators' fused passes apply -grad U, and one or two 
     CHECK(r.newton[0] > 25);  // Newton did work on every step
     CHECK((r.out[0] - r.out[1]).cwiseAbs().maxCoeff() == 0.0);
     CHECK((r.out[0] - X0).cwiseAbs().maxCoeff() > 0.0);
+  }
+}
+
+// Air damping and drag are implicit in the backward Euler step: with damping times far below dt
+// the step stays stable and follows backward Euler's own recurrence for the centre of mass
+// (springs, edge damping and the gas move no mass centre, so it is exact up to the solver's
+// tolerance): v⁺ = v / (1 + h c_air) for air damping, and for drag in still air on a balloon of
+// mass M moving sideways, u⁺ + h a |u⁺| u⁺ = u with a = C_d ρ A / (2 M), i.e.
+// u⁺ = (√(1 + 4 h a u) − 1) / (2 h a). An explicit treatment at these dt would multiply the
+// velocity by 1 − h c_air = −99 per step, or by 1 − h a u ≈ −23 at the first drag step.
+TEST_CASE("Air damping far stiffer than dt: implicit Euler follows v / (1 + h c) and stays stable", "[physics][dynamics][implicit]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 1.3);
+  SimulationOptions o;
+  o.integrator = Integrator::ImplicitEuler;
+  o.dt = 0.01;
+  o.air_damping = 1e4;  // 1/s: a damping time of 1e-4 s, 100x below dt
+  o.edge_damping = 0.01;
+  const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+  Simulation sim(env, gas, isolated(), o);
+  sim.set_state(eq.X, Vertices::Constant(eq.X.rows(), 3, 0.0).rowwise() + Eigen::RowVector3d(3.0, -1.0, 2.0));
+  Eigen::Vector3d v = Eigen::Vector3d(3.0, -1.0, 2.0);
+  for (int s = 0; s < 5; ++s) {
+    sim.step();
+    v /= 1.0 + o.dt * o.air_damping;
+    const Eigen::Vector3d got = sim.diagnostics().velocity;
+    INFO("step " << s + 1 << ": centre-of-mass velocity " << got.transpose() << ", backward Euler " << v.transpose());
+    CHECK((got - v).norm() <= 1e-6 * v.norm() + 1e-12);
+  }
+  CHECK(std::abs(sim.diagnostics().volume / eq.volume - 1.0) < 1e-6);
+}
+
+TEST_CASE("Drag far stiffer than dt: implicit Euler follows backward Euler's drag recurrence and stays stable", "[physics][dynamics][implicit]") {
+  // A 1 g envelope of radius 0.15 m (3.7 g with its helium) thrown sideways at 40 m/s in still
+  // air, no gravity: the drag time 2 M / (C_d ρ A |u|) is 4 ms at the start, dt is 100 ms.
+  const EnvelopeModel env = balloon_model(2, 3000, 0.001);
+  Gas gas = fill(env, 1.2);
+  gas.molar_mass = 0.0040026;
+  const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+  Environment e = isolated();
+  e.drag_coefficient = 0.47;
+  e.ambient.constant = AirState{kAmbient, 288.15, 1.225};
+  SimulationOptions o;
+  o.integrator = Integrator::ImplicitEuler;
+  o.dt = 0.1;
+  o.edge_damping = 0.02;
+  Simulation sim(env, gas, e, o);
+  sim.set_state(eq.X, Vertices::Constant(eq.X.rows(), 3, 0.0).rowwise() + Eigen::RowVector3d(40.0, 0.0, 0.0));
+  const double M = env.total_mass + gas.moles * 0.0040026, pi = 3.14159265358979323846;
+  double u = 40.0;
+  for (int s = 0; s < 6; ++s) {
+    // A⊥ of the equal-volume sphere at the start of the step, from the mesh's volume
+    const double r = std::cbrt(3.0 * enclosed_volume(sim.positions(), env.rest.F()) / (4.0 * pi));
+    const double a = 0.47 * 1.225 * pi * r * r / (2.0 * M);
+    if (s == 0) CHECK(o.dt * a * u > 20.0);  // far past explicit Euler's limit h a u < 2
+    sim.step();
+    u = (std::sqrt(1.0 + 4.0 * o.dt * a * u) - 1.0) / (2.0 * o.dt * a);
+    const Eigen::Vector3d got = sim.diagnostics().velocity;
+    INFO("step " << s + 1 << ": velocity " << got.transpose() << ", backward Euler " << u);
+    CHECK(got.x() == Approx(u).epsilon(1e-6));
+    CHECK(std::abs(got.y()) + std::abs(got.z()) < 1e-9 * u);
+  }
+}
+
+TEST_CASE("Implicit Euler is first order on the rising, drifting balloon: the error halves with dt", "[physics][dynamics][implicit][order]") {
+  // The study's rising scene (balloon bench integrators, README) on level 2: party balloon
+  // k = 300 N/m, 4 g, fill 1.02 x ambient, gravity, buoyancy, drag, wind 2 m/s, 0.5 s; the
+  // reference is velocity Verlet, a different (second-order) method, at 0.05 x its stability
+  // limit. (With drag and air damping explicit, the study measured 2.7 m/s x dt; implicit, the
+  // lag of the drag is gone and the error is about ten times smaller.)
+  Material m;
+  m.k = 300;
+  const EnvelopeModel env = make_envelope(icosphere(2, 0.15), 0.004, m);
+  Gas gas;
+  gas.moles = 1.02 * kAmbient * env.rest_volume / (kGasConstant * gas.temperature);
+  Environment e;
+  e.wind = Eigen::Vector3d(2.0, 0.0, 0.0);
+  SimulationOptions o;
+  o.edge_damping = 0.0005;
+  o.integrator = Integrator::VelocityVerlet;
+  o.dt = 0.05 * Simulation(env, gas, e, o).stability_limit();
+  auto centroid_after = [&](const SimulationOptions& so) {
+    Simulation sim(env, gas, e, so);
+    const long steps = std::lround(0.5 / so.dt);
+    for (long s = 0; s < steps; ++s) sim.step();
+    REQUIRE_FALSE(sim.popped());
+    return Eigen::Vector3d(sim.diagnostics().centroid);
+  };
+  const double step_count = std::ceil(0.5 / o.dt);
+  o.dt = 0.5 / step_count;
+  const Eigen::Vector3d reference = centroid_after(o);
+  std::vector<double> errors;
+  for (double dt : {8e-3, 4e-3, 2e-3, 1e-3}) {
+    SimulationOptions io = o;
+    io.integrator = Integrator::ImplicitEuler;
+    io.dt = 0.5 / std::round(0.5 / dt);
+    errors.push_back((centroid_after(io) - reference).norm());
+    INFO("dt " << io.dt << ": centroid error " << errors.back() << " m, error / dt " << errors.back() / io.dt << " m/s");
+    // measured 0.19 to 0.24 m/s x dt (README)
+    CHECK(errors.back() / io.dt > 0.15);
+    CHECK(errors.back() / io.dt < 0.3);
+  }
+  for (size_t i = 1; i < errors.size(); ++i) {
+    const double ratio = errors[i - 1] / errors[i];
+    INFO("error ratio for dt halved: " << ratio);
+    // first order: 2 (measured 2.03, 2.09, 2.20 from the largest dt down); a second-order
+    // method would give 4, a lagged force no convergence at all
+    CHECK(ratio > 1.7);
+    CHECK(ratio < 2.4);
   }
 }

@@ -29,10 +29,13 @@ struct EquilibriumResult {
   bool converged = false;
 };
 
-/// Minimises U from the rest shape (first along uniform scaling, then Newton–CG in all
-/// coordinates, translation removed; rotation is a flat direction the steps do not excite).
-/// Throws SolverDiverged if no equilibrium is found (e.g. the fill exceeds what the springs can
-/// hold), naming the fill and what to change.
+/// Minimises U from the rest shape: first along uniform scaling about the vertex centroid (a
+/// bracket on dU/ds, growing or shrinking by 1% up to 2000 times, then bisection), then
+/// Newton–CG in all coordinates with the rigid motions (three translations and three rotations
+/// about the current centroid, along which U is flat) projected out of every step.
+/// Throws SolverDiverged if no equilibrium is found: the uniform scaling finds no bracket (the
+/// fill exceeds what the springs can hold, or the envelope keeps shrinking), or Newton does not
+/// converge (e.g. past the pressure peak); the message names the fill and what to change.
 EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& gas,
                                     double ambient_pressure, const EquilibriumOptions& options = {});
 

@@ -42,8 +42,11 @@ struct NewtonOptions {
   double gradient_tolerance = 1e-9;  ///< stop when max_i |G_i| ≤ this (absolute)
   int max_iterations = 200;
   int max_cg_iterations = 2000;
-  /// Remove the mean (translation) of every step: for energies invariant under translation.
-  bool remove_translation = false;
+  /// Remove the rigid motions (three translations, and three infinitesimal rotations about the
+  /// current vertex centroid) from every step: for energies invariant under rigid motion, whose
+  /// Hessian is singular along them. The CG residuals, preconditioned residuals, Hessian products
+  /// and the step are projected onto their orthogonal complement.
+  bool remove_rigid_motion = false;
 };
 
 struct NewtonResult {
