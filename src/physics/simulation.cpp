@@ -197,7 +197,8 @@ void Simulation::check_state(double h, bool finite, double V, double internal) {
   // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
   // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must
   // not be mistaken for a pop. (Fast physical motion, such as the recoil after a pop, is left
-  // alone below the limit and with the unconditionally stable implicit Euler.)
+  // alone below the limit and with implicit Euler, which has no such step limit: its springs,
+  // gas, damping and drag are implicit, only gravity and buoyancy are taken at the step's start.)
   if (opt_.integrator != Integrator::ImplicitEuler && survey_.max_jump > 0.1 && h > stability_limit())
     diverge(h, "edge " + std::to_string(survey_.max_jump_edge) + " changed length by " + num(survey_.max_jump) +
                    " of its rest length in one substep (more than 0.1), with the step beyond "

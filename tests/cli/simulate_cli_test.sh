@@ -67,4 +67,15 @@ check render_cmd_png test -s "$tmp/r.png"
 check render_wrong_rest run 2 "$tmp/rw.log" -- "$balloon" render "$tmp/pic/frame_000002.ply" --rest icosphere:3 --out "$tmp/rw.png"
 check render_wrong_rest_msg grep -q "other faces" "$tmp/rw.log"
 check render_wrong_rest_nothing test ! -e "$tmp/rw.png"
+
+# 9. Drag far stiffer than dt (scenes/thistle_gust.json: a 1 g balloon, drag time ~10 ms, dt 50 ms):
+# implicit Euler takes the drag at the new velocity, so the run completes and the balloon drifts
+# with the 15 m/s wind (the steady state: no horizontal drag once it moves with the air). With the
+# drag taken at the step's start, the same scene diverged at its third step.
+if [ -n "${2:-}" ]; then
+  check stiff_drag_runs run 0 "$tmp/g.log" -- "$balloon" simulate "$2/scenes/thistle_gust.json" --quiet --out "$tmp/gust"
+  check stiff_drag_drifts_with_wind awk -F, 'NR > 1 { vx = $11 } END { exit !(vx > 14.85 && vx < 15.15) }' "$tmp/gust/timeseries.csv"
+else
+  echo "FAIL stiff_drag: no source folder given"; fail=1
+fi
 exit $fail
