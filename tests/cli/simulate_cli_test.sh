@@ -68,7 +68,7 @@ check render_wrong_rest run 2 "$tmp/rw.log" -- "$balloon" render "$tmp/pic/frame
 check render_wrong_rest_msg grep -q "other faces" "$tmp/rw.log"
 check render_wrong_rest_nothing test ! -e "$tmp/rw.png"
 
-# 9. Drag far stiffer than dt (scenes/thistle_gust.json: a 1 g balloon, drag time ~10 ms, dt 50 ms):
+# 9. Drag far stiffer than dt (scenes/thistle_gust.json: a 1 g balloon, drag time 12 ms, dt 50 ms):
 # implicit Euler takes the drag at the new velocity, so the run completes and the balloon drifts
 # with the 15 m/s wind (the steady state: no horizontal drag once it moves with the air). With the
 # drag taken at the step's start, the same scene diverged at its third step.
