@@ -15,7 +15,9 @@ enum Exit : int {
   kOk = 0,           ///< success (for check: a valid envelope)
   kInvalidMesh = 1,  ///< check found defects
   kBadInput = 2,     ///< bad arguments, unreadable or malformed input
-  kFailure = 3,      ///< a run failed (solver diverged, internal error)
+  kFailure = 3,      ///< the solver diverged (or an internal error before a run started)
+  kRunFailed = 4,    ///< a run failed after it started (left the air model's range, could not
+                     ///< write a frame): summary.json says "failed", the outputs end at the last good state
 };
 
 /// Registers `balloon check` on the app; `run` is set to the handler to call after parsing.

@@ -67,6 +67,7 @@ int run_simulate(const SimulateArgs& args) {
   if (bar) std::fprintf(stderr, "\r%*s\r", 110, "");
   if (!args.quiet) std::cout << format_report(s);
   if (s.status == "interrupted") return 128 + (g_signal ? static_cast<int>(g_signal) : SIGINT);
+  if (s.status == "failed") return kRunFailed;
   return s.status == "diverged" ? kFailure : kOk;
 }
 
@@ -84,6 +85,10 @@ void add_simulate_command(CLI::App& app, std::function<int()>& run) {
                   "overrides solver.tolerance)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--print-scene", args->print_scene, "Print the scene with every default filled in, and exit");
+  cmd->footer(
+      "Exit status: 0 completed or popped; 2 bad input (nothing written); 3 the solver diverged; 4 the run failed "
+      "after it started (e.g. the envelope left the standard atmosphere, or a frame could not be written); "
+      "130 / 143 interrupted. With 3, 4 and 130 / 143 the outputs hold everything up to the last good state.\n");
   cmd->callback([args, &run] { run = [args] { return run_simulate(*args); }; });
 }
 

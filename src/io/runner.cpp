@@ -112,7 +112,13 @@ std::string summary_json(const RunSummary& s) {
 
 Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
   Gas gas = scene.gas;
-  const AirState air = scene.environment.ambient.at(scene.position.z());
+  AirState air;
+  try {
+    air = scene.environment.ambient.at(scene.position.z());
+  } catch (const OutOfModelRange& e) {
+    throw OutOfModelRange(scene.name + ": 'envelope.position' starts the envelope outside the air model: " + e.what() +
+                          "; move it into the range");
+  }
   if (scene.fill == Scene::Fill::Moles) {
     gas.moles = scene.fill_moles;
   } else {
@@ -218,11 +224,26 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
   AtomicWriter series_file((fs::path(options.out_dir) / "timeseries.csv").string());
   series_file.write(csv_header());
   std::string series;  // rows since the last hand-over to series_file
+  bool series_lost = false;  // a write to series_file failed: it removed its file
+  double series_time = -1;   // time of the last row
   auto record = [&](const Diagnostics& d) {
     s.max_volume = std::max(s.max_volume, d.volume);
     s.peak_gauge = std::max(s.peak_gauge, d.gauge);
     s.max_strain = std::max(s.max_strain, d.max_strain);
   };
+  auto add_row = [&](const Diagnostics& d) {
+    record(d);
+    csv_row(series, d);
+    series_time = d.time;
+    try {
+      series_file.write(series);
+    } catch (...) {
+      series_lost = true;
+      throw;
+    }
+    series.clear();
+  };
+  double frame_time = -1;  // time of the last frame written
   auto write_frame = [&]() {
     const Eigen::VectorXd strain = vertex_max_of_edges(sim.envelope().rest, edge_strains(sim.envelope().rest, sim.positions()));
     ExportOptions eo;
@@ -241,16 +262,18 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
       render_png(png.replace_extension(".png").string(), sim.positions(), sim.envelope().rest.F(), &strain, ro);
     }
     ++s.frames;
+    frame_time = sim.time();
   };
 
+  // Everything up to here is the set-up: an error in it is bad input (or an unwritable output
+  // directory) and leaves nothing behind. From the first step on, an error is the run failing:
+  // the outputs keep everything up to the last good state.
   Diagnostics d = sim.diagnostics();
-  record(d);
-  csv_row(series, d);
-  series_file.write(series);
-  series.clear();
+  add_row(d);
   if (scene.frame_every > 0) write_frame();
   const long total_steps = static_cast<long>(std::ceil(scene.duration / scene.solver.dt - 1e-9));
   s.status = "completed";
+  bool output_failed = false;  // the failure was writing an output (no frame retried then)
   try {
     for (long n = 1; n <= total_steps; ++n) {
       const bool was_popped = sim.popped();
@@ -260,10 +283,7 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
       const bool stopping = options.stop && options.stop->load();
       if (n % scene.series_every == 0 || last || popped_now || stopping) {
         d = sim.diagnostics();
-        record(d);
-        csv_row(series, d);
-        series_file.write(series);
-        series.clear();
+        add_row(d);
       }
       if (stopping) {
         if (scene.frame_every > 0) write_frame();
@@ -277,33 +297,65 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
   } catch (const SolverDiverged& e) {
     s.status = "diverged";
     s.message = e.what();
+  } catch (const std::exception& e) {
+    // Any other error after the start: the air model's range left (OutOfModelRange), a frame or
+    // the series that could not be written (IoError), or an internal error. The simulation holds
+    // its last good state (Simulation::step rolls back the failed substep).
+    s.status = "failed";
+    output_failed = dynamic_cast<const IoError*>(&e) != nullptr;
+    char where[160];
+    std::snprintf(where, sizeof where, "the run stopped at t = %.6g s, after %ld of its %ld steps: ", sim.time(), sim.steps(),
+                  total_steps);
+    s.message = where;
+    if (!dynamic_cast<const Error*>(&e)) s.message += "internal error: ";
+    s.message += e.what();
+    if (dynamic_cast<const OutOfModelRange*>(&e))
+      s.message += " (to go on, start the envelope where its flight stays in the range, or end the run sooner with solver.duration)";
   }
-  if (sim.popped()) {
-    s.pop = sim.pop_event();
-    if (s.status == "completed") s.status = "popped";
-  }
-  if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(sim.steps()) + " steps";
-  s.steps = sim.steps();
-  s.simulated_time = sim.time();
-  s.final_state = sim.diagnostics();
-  {
-    // Every drag-area method on the final shape, along the final relative flow.
-    const Eigen::Vector3d u = s.final_state.velocity - scene.environment.wind;
-    if (u.norm() > 0) {
-      s.final_flow = u.normalized();
-      s.final_sphere_area = equal_volume_sphere_area(s.final_state.volume);
-      s.final_projection_area = face_projection_area(sim.positions(), F, s.final_flow);
-      SilhouetteCaster caster(F, nv);
-      SilhouetteOptions fine = SilhouetteCaster::options_for_accuracy(1e-4);
-      s.final_silhouette_area = caster.area(sim.positions(), s.final_flow, fine).area;
+  const bool stopped_early = s.status == "diverged" || s.status == "failed";
+  try {
+    if (stopped_early) {
+      // The series (and, unless writing was what failed, a frame) end at the last good state, the
+      // state the summary reports.
+      if (!series_lost && sim.time() > series_time) add_row(sim.diagnostics());
+      if (!output_failed && scene.frame_every > 0 && sim.time() > frame_time) write_frame();
     }
+    if (sim.popped()) {
+      s.pop = sim.pop_event();
+      if (s.status == "completed") s.status = "popped";
+    }
+    if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(sim.steps()) + " steps";
+    s.steps = sim.steps();
+    s.simulated_time = sim.time();
+    s.final_state = sim.diagnostics();
+    {
+      // Every drag-area method on the final shape, along the final relative flow.
+      const Eigen::Vector3d u = s.final_state.velocity - scene.environment.wind;
+      if (u.norm() > 0) {
+        s.final_flow = u.normalized();
+        s.final_sphere_area = equal_volume_sphere_area(s.final_state.volume);
+        s.final_projection_area = face_projection_area(sim.positions(), F, s.final_flow);
+        SilhouetteCaster caster(F, nv);
+        SilhouetteOptions fine = SilhouetteCaster::options_for_accuracy(1e-4);
+        s.final_silhouette_area = caster.area(sim.positions(), s.final_flow, fine).area;
+      }
+    }
+    s.drag_requests = sim.drag_requests();
+    s.drag_evaluations = sim.drag_evaluations();
+    s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    if (!series_lost) {
+      series_file.write(series);
+      series_file.commit();
+    } else {
+      s.message += "; the time series could not be written either, and was removed";
+    }
+    write_file_atomically((fs::path(options.out_dir) / "summary.json").string(), summary_json(s));
+  } catch (const IoError& e) {
+    // Not even the summary could be written: one message with both causes (the frames already
+    // written stay; nothing is half-written).
+    if (stopped_early) throw IoError(s.message + "; and the outputs could not be written: " + e.what());
+    throw;
   }
-  s.drag_requests = sim.drag_requests();
-  s.drag_evaluations = sim.drag_evaluations();
-  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  series_file.write(series);
-  series_file.commit();
-  write_file_atomically((fs::path(options.out_dir) / "summary.json").string(), summary_json(s));
   return s;
 }
 
@@ -324,8 +376,9 @@ std::string format_report(const RunSummary& s) {
                   s.pop->time, s.pop->edge, s.pop->stretch, s.pop->strain, s.pop->position.x(), s.pop->position.y(), s.pop->position.z());
   } else if (s.status == "interrupted") {
     std::snprintf(line, sizeof line, "result     INTERRUPTED after %ld steps (t = %.4f s); the outputs hold everything up to there\n", s.steps, s.simulated_time);
-  } else if (s.status == "diverged") {
-    std::snprintf(line, sizeof line, "result     DIVERGED after %ld steps (t = %.4f s):\n  ", s.steps, s.simulated_time);
+  } else if (s.status == "diverged" || s.status == "failed") {
+    std::snprintf(line, sizeof line, "result     %s after %ld steps (t = %.4f s); the outputs hold everything up to there:\n  ",
+                  s.status == "diverged" ? "DIVERGED" : "FAILED", s.steps, s.simulated_time);
     o << line << s.message << "\n";
     line[0] = '\0';
   } else {

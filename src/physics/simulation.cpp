@@ -819,11 +819,21 @@ void Simulation::step() {
       lengths_prev_ = lengths_;
     }
     const double t0 = time_, n0 = gas_.moles;
+    const long state0 = steps_state_;
     try {
       substep(h);
-    } catch (const SolverDiverged&) {
-      X_ = X_prev_;  // leave the last good state in place: no NaN reaches an output
-      Vel_ = V_prev_;
+      // The air must be defined where the step ended (OutOfModelRange otherwise), so that the
+      // state left behind, after a return or a throw, always has its diagnostics.
+      if (envr_.ambient.model != Ambient::Model::Constant) (void)ambient_pressure();
+    } catch (...) {
+      // SolverDiverged, or any other error mid-substep (the air model's range, the drag area):
+      // leave the last good state in place, so no NaN and no half-updated state reaches an output.
+      // (The fused pass writes its new state into X_prev_, V_prev_ and swaps; before the swap,
+      // X_ and Vel_ are still the good state.)
+      if (!fused || steps_state_ != state0) {
+        X_ = X_prev_;
+        Vel_ = V_prev_;
+      }
       ++steps_state_;
       have_acceleration_ = false;
       if (implicit_) implicit_->scale_step = -1;

@@ -74,9 +74,11 @@ printf '{"solver": {"dt": 0}}' > "$tmp/zerodt.json"
 row scene_zero_dt 2 "'solver.dt' must be > 0 s" -- "$balloon" simulate "$tmp/zerodt.json" --out "$tmp/o6"
 printf '{"material": {"pop_stretch": 1}}' > "$tmp/pop.json"
 row scene_pop_stretch_not_above_1 2 "'material.pop_stretch' must exceed 1" -- "$balloon" simulate "$tmp/pop.json" --out "$tmp/o7"
+printf '{"envelope": {"position": [0, 0, 90000]}, "ambient": {"model": "standard_atmosphere"}}' > "$tmp/space.json"
+row scene_starts_outside_atmosphere 2 "'envelope.position' starts the envelope outside the air model: altitude 90000 m is above the range of the standard atmosphere \\(U.S. 1976, -5 km to 86 km" -- "$balloon" simulate "$tmp/space.json" --out "$tmp/o8"
 row scene_missing_file 2 "no such scene file" -- "$balloon" simulate "$tmp/none.json"
 row scene_unwritable_output 2 "/proc/balloon: cannot create the output directory" -- "$balloon" simulate --out /proc/balloon
-for d in o1 o2 o3 o4 o5 o6 o7; do
+for d in o1 o2 o3 o4 o5 o6 o7 o8; do
   if [ -e "$tmp/$d/summary.json" ] || [ -e "$tmp/$d/timeseries.csv" ]; then echo "FAIL bad scene $d wrote outputs"; fail=1; fi
 done
 exit $fail

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Faults during a run: SIGINT/SIGTERM leave complete files and an "interrupted" summary; the same
-# scene on the same build gives byte-identical outputs twice.
+# Faults during a run: SIGINT/SIGTERM leave complete files and an "interrupted" summary; a run that
+# fails after it started (it falls out of the standard atmosphere) exits 4 with a "failed" summary
+# and its outputs up to the last good state; the same scene on the same build gives byte-identical
+# outputs twice.
 # Usage: faults_test.sh /path/to/balloon
 set -u
 balloon="$1"
@@ -34,6 +36,44 @@ for sig in INT TERM; do
   done
   check "sig$sig $frames frames, all complete" test "$frames" -gt 1 -a "$bad" -eq 0
 done
+
+# A balloon popped 0.5 m above the bottom of the standard atmosphere (-5 km) falls out of it: the
+# run fails after it started (exit 4). The failing step is rolled back: the summary, the last
+# series row and the last frame are the last state inside the atmosphere.
+cat > "$tmp/fall.json" <<'JSON'
+{"envelope": {"mesh": "icosphere:1", "position": [0, 0, -4999.5]}, "material": {"pop_stretch": 1.3},
+ "gas": {"inflow": 3}, "ambient": {"model": "standard_atmosphere"},
+ "solver": {"duration": 10, "after_pop": "continue"}, "output": {"frame_every": 50, "series_every": 10}}
+JSON
+fall="$tmp/fall"
+"$balloon" simulate "$tmp/fall.json" --out "$fall" >"$tmp/fall.log" 2>&1; status=$?
+check "fall exit 4" test "$status" -eq 4
+check "fall report FAILED" grep -q "^result     FAILED after [0-9]* steps" "$tmp/fall.log"
+check "fall report names the range" grep -q "below the range of the standard atmosphere (U.S. 1976, -5 km to 86 km geometric altitude)" "$tmp/fall.log"
+check "fall summary failed" grep -q '"status": "failed"' "$fall/summary.json"
+check "fall summary message" bash -c "grep '\"message\"' '$fall/summary.json' | grep -q 'the run stopped at t = .*: altitude -5000.* m is below the range of the standard atmosphere'"
+check "fall popped first" bash -c "! grep -q '\"pop\": null' '$fall/summary.json'"
+check "fall no temporary files" bash -c "! ls -A '$fall' | grep -q '^\.'"
+# Every row complete and finite, times increasing, the last row inside the atmosphere (cz >= -5000)
+# at the summary's time, before the scene's end (10 s), and below the start (it fell).
+check "fall series complete, finite, increasing" awk -F, 'BEGIN { t = -1 } NR > 1 { if (NF != 15 || $0 ~ /nan|inf/ || $1 <= t) bad = 1; t = $1 } END { exit bad || NR < 10 }' "$fall/timeseries.csv"
+check "fall series ends inside the atmosphere" awk -F, 'END { exit !($10 >= -5000 && $10 < -4999.9 && $1 > 0 && $1 < 10) }' "$fall/timeseries.csv"
+check "fall series ends at the summary's time" bash -c "
+  t_csv=\$(tail -1 '$fall/timeseries.csv' | cut -d, -f1)
+  t_sum=\$(grep '\"simulated_time\"' '$fall/summary.json' | grep -o '[0-9][0-9.e+-]*' | tail -1)
+  awk -v a=\"\$t_csv\" -v b=\"\$t_sum\" 'BEGIN { exit !((a - b) < 1e-6 && (b - a) < 1e-6) }'"
+frames=0; bad=0
+for f in "$fall"/frame_*.ply; do
+  frames=$((frames + 1))
+  "$balloon" check "$f" --no-self-intersections >/dev/null || bad=$((bad + 1))
+done
+check "fall $frames frames, all complete" test "$frames" -gt 2 -a "$bad" -eq 0
+# The same scene starting below the range is bad input: exit 2, one message, nothing written.
+sed 's/-4999.5/-5000.5/' "$tmp/fall.json" > "$tmp/below.json"
+"$balloon" simulate "$tmp/below.json" --out "$tmp/below" >"$tmp/below.log" 2>&1; status=$?
+check "start below the range exit 2" test "$status" -eq 2
+check "start below the range message" grep -q "'envelope.position' starts the envelope outside the air model: altitude -5000.5 m is below the range" "$tmp/below.log"
+check "start below the range wrote nothing" bash -c "[ -z \"\$(ls -A '$tmp/below' 2>/dev/null)\" ]"
 
 printf '{"solver": {"duration": 0.4}, "output": {"frame_every": 40}, "drag": {"area": "silhouette"}, "world": {"wind": [1, 0, 0]}}' > "$tmp/short.json"
 "$balloon" simulate "$tmp/short.json" --quiet --out "$tmp/a"

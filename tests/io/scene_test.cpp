@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "balloon/errors.hpp"
+#include "balloon/io/export.hpp"
 #include "balloon/io/mesh_reader.hpp"
 #include "balloon/io/runner.hpp"
 
@@ -131,6 +132,63 @@ TEST_CASE("after_pop continue: the deflated envelope falls on after the pop", "[
   CHECK(r.final_state.gauge == 0.0);        // no gas forces after the pop
   CHECK(r.final_state.velocity.z() < 0.0);  // no buoyancy: it falls
   fs::remove_all(out);
+}
+
+TEST_CASE("A run that falls out of the standard atmosphere fails, keeping its outputs up to the last good state", "[scene][runner][atmosphere]") {
+  // Popped 0.5 m above the bottom of the standard atmosphere (-5 km), the envelope falls out of it.
+  const std::string text = R"({
+    "envelope": {"mesh": "icosphere:1", "position": [0, 0, -4999.5]},
+    "material": {"pop_stretch": 1.3},
+    "gas": {"inflow": 3},
+    "ambient": {"model": "standard_atmosphere"},
+    "solver": {"duration": 10, "dt": 0.002, "after_pop": "continue"},
+    "output": {"frame_every": 100, "series_every": 7}
+  })";
+  const fs::path out = fs::temp_directory_path() / ("balloon_out_of_air_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  RunOptions o;
+  o.out_dir = out.string();
+  const RunSummary r = run_scene(parse_scene(text, "fall.json"), o);
+  CHECK(r.status == "failed");
+  CHECK_THAT(r.message, Catch::Contains("below the range of the standard atmosphere") && Catch::Contains("-5 km to 86 km") &&
+                            Catch::Contains("the run stopped at t = "));
+  REQUIRE(r.pop.has_value());
+  CHECK(r.simulated_time < 10.0);
+  CHECK(r.simulated_time > r.pop->time);
+  CHECK(r.final_state.centroid.z() >= kStandardAtmosphereBottom);
+  CHECK(r.final_state.centroid.z() < -4999.99);  // it failed at the bottom, not elsewhere
+  CHECK(r.final_state.time == r.simulated_time);
+  // The series: complete rows, finite, ending at the summary's final state (also off the
+  // series_every grid); the summary says "failed" with the message; the last frame is that state.
+  std::ifstream csv(out / "timeseries.csv");
+  std::string line, last;
+  int rows = -1;
+  while (std::getline(csv, line)) {
+    ++rows;
+    CHECK(line.find("nan") == std::string::npos);
+    CHECK(line.find("inf") == std::string::npos);
+    last = line;
+  }
+  CHECK(rows > 10);
+  CHECK(std::stod(last.substr(0, last.find(','))) == Approx(r.simulated_time).margin(1e-8));
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  CHECK(summary["status"] == "failed");
+  CHECK(summary["message"] == r.message);
+  CHECK(summary["final"]["altitude"].get<double>() >= -5000.0);
+  const PolygonSoup frame = read_mesh_file((out / frame_file_name(r.frames - 1, MeshFormat::PlyBinary)).string());
+  CHECK((frame.V.colwise().mean().z()) == Approx(r.final_state.centroid.z()).margin(1e-6));
+  for (const auto& f : fs::directory_iterator(out)) CHECK(f.path().filename().string()[0] != '.');
+  CHECK_THAT(format_report(r), Catch::Contains("FAILED after") && Catch::Contains("below the range"));
+  fs::remove_all(out);
+  // Starting outside the range is bad input, refused before anything is written.
+  const fs::path out2 = out.string() + "_start";
+  o.out_dir = out2.string();
+  std::string below = text;
+  below.replace(below.find("-4999.5"), 7, "-5000.5");
+  CHECK_THROWS_WITH(run_scene(parse_scene(below, "below.json"), o), Catch::Contains("'envelope.position' starts the envelope outside"));
+  CHECK_THROWS_AS(run_scene(parse_scene(below, "below.json"), o), InvalidInput);
+  CHECK((!fs::exists(out2) || fs::is_empty(out2)));
+  fs::remove_all(out2);
 }
 
 TEST_CASE("drag.area auto picks the projection for a convex balloon and the silhouette for a concave one", "[scene][runner][silhouette]") {

@@ -24,8 +24,8 @@ struct RunOptions {
 
 /// What happened, as written to summary.json.
 struct RunSummary {
-  std::string status;        ///< "completed", "popped", "diverged" or "interrupted"
-  std::string message;       ///< divergence message, or ""
+  std::string status;        ///< "completed", "popped", "diverged", "failed" or "interrupted"
+  std::string message;       ///< why a run diverged, failed or was interrupted, or ""
   std::string scene;
   std::string mesh;
   long vertices = 0, faces = 0;
@@ -53,7 +53,8 @@ struct RunSummary {
 };
 
 /// The gas of a scene for its envelope: the fill (overpressure at the rest volume, or moles),
-/// anchored for the adiabatic law. Throws InvalidInput for a fill below vacuum.
+/// anchored for the adiabatic law. Throws InvalidInput for a fill below vacuum, OutOfModelRange
+/// (an InvalidInput) for a start outside the standard atmosphere.
 Gas scene_gas(const Scene& scene, const EnvelopeModel& env);
 
 /// The scene's simulation, with its drag-area method (for "auto": the projection where it agrees
@@ -66,9 +67,15 @@ Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, c
 /// Outputs:
 /// summary.json, timeseries.csv (t, volume, area, pressure, gauge, moles, max strain, centroid,
 /// velocity, drag area, energy), and mesh frames every scene.frame_every steps (PLY with
-/// per-vertex strain, or OBJ). Every file is written whole (temporary + rename); a divergence
-/// still writes the summary and the series up to the last good state. Throws IoError if the
-/// output directory cannot be created or written, InvalidInput / IoError for a bad scene mesh.
+/// per-vertex strain, or OBJ). Every file is written whole (temporary + rename).
+/// Errors in the set-up (the scene, its mesh, its start outside the air model, the output
+/// directory, the first frame) are thrown as they are (InvalidInput, IoError), and nothing is left
+/// behind but complete first frames. From the first step on, the run's own failures are reported,
+/// not thrown: status "diverged" (SolverDiverged) or "failed" (any other error: the envelope left
+/// the air model's range, a frame or the series could not be written, an internal error), with
+/// the message (time, steps, cause); the series, a last frame and the summary then end at the last
+/// good state (the series is missing only if writing it was what failed). Throws IoError (with
+/// both causes) if even the summary cannot be written then.
 RunSummary run_scene(const Scene& scene, const RunOptions& options);
 
 /// A short report of the summary for the terminal.

@@ -1,7 +1,7 @@
 #pragma once
 /// \file atmosphere.hpp
-/// Ambient air: constant, or the U.S. Standard Atmosphere 1976 (0 to 47 km geometric altitude... to
-/// 51 km geopotential, i.e. the first five layers).
+/// Ambient air: constant, or the U.S. Standard Atmosphere 1976 from -5 km to 86 km geometric
+/// altitude (its seven layers up to 84.852 km geopotential).
 
 namespace balloon {
 
@@ -19,9 +19,19 @@ constexpr double kGasConstant = 8.314462618;
 /// Standard gravity, m/s².
 constexpr double kStandardGravity = 9.80665;
 
-/// The U.S. Standard Atmosphere 1976 at geometric altitude z (m), for -500 m <= z <= 51 km:
-/// layers with lapse rates -6.5, 0, +1.0, +2.8, 0 K/km from 0, 11, 20, 32, 47 km geopotential,
-/// hydrostatic pressure, ideal-gas density. Throws InvalidInput outside that range.
+/// Lowest and highest geometric altitude (m) of standard_atmosphere: the first row of the
+/// standard's Table I (-5 km), and the top of its seven layers (84.852 km geopotential = 86 km).
+constexpr double kStandardAtmosphereBottom = -5000.0;
+constexpr double kStandardAtmosphereTop = 86000.0;
+
+/// The U.S. Standard Atmosphere 1976 at geometric altitude z (m), for -5 km <= z <= 86 km:
+/// geopotential altitude H = r0 z / (r0 + z) (r0 = 6356.766 km); seven layers from 0, 11, 20, 32,
+/// 47, 51, 71 km geopotential with lapse rates -6.5, 0, +1.0, +2.8, 0, -2.8, -2.0 K/km of the
+/// molecular-scale temperature T_M (288.15 K at sea level; the first layer also below it, to
+/// -5 km); hydrostatic pressure from 101325 Pa; density p M0 / (R* T_M). The temperature is the
+/// kinetic temperature T = T_M M/M0, with the standard's M/M0 (its Table 8, interpolated
+/// linearly between the 500 m rows; 1 below 80 km, 0.999579 at 86 km).
+/// Throws OutOfModelRange (an InvalidInput) outside that range, naming the range and z.
 AirState standard_atmosphere(double z);
 
 /// Ambient air model of a scene.

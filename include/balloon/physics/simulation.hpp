@@ -110,8 +110,10 @@ class Simulation {
   /// Advances one step (dt, in `substeps` substeps). Stops early at a pop. Throws SolverDiverged
   /// (time, integrator, dt, stability limit 2/ω_max, what to change) when the state becomes
   /// non-finite, the volume inverts, an explicit step beyond the stability limit moves an edge
-  /// by more than 0.1 L0, or the internal kinetic energy explodes; the state is left as it was before the failing
-  /// substep, so it holds no NaN.
+  /// by more than 0.1 L0, or the internal kinetic energy explodes. Throws OutOfModelRange when the
+  /// envelope's centroid leaves the range of the standard atmosphere (e.g. falls below -5 km).
+  /// After any throw the state is left as it was before the failing substep (no NaN, and its
+  /// air is defined, so diagnostics() works).
   void step();
 
   /// Estimated stability limit 2/ω_max of explicit integrators at the current state (power
