@@ -31,6 +31,7 @@ add_executable(io_tests
   io/render_test.cpp
   io/fuzz_regression_test.cpp
   io/model_selection_test.cpp
+  io/printable_test.cpp
 )
 target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
@@ -54,6 +55,10 @@ add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_t
   $<TARGET_FILE:balloon> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:balloon>)
+# The unreadable-file row needs a user who cannot read a mode-000 file (as root: setpriv to nobody);
+# where there is none it exits 77, reported as skipped.
+add_test(NAME cli.bad_input_unreadable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:balloon> unreadable)
+set_tests_properties(cli.bad_input_unreadable PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh $<TARGET_FILE:balloon>)

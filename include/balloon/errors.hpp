@@ -3,8 +3,10 @@
 /// The typed error hierarchy of balloon. Every public function documents which of these it throws;
 /// none of them logs and returns false.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace balloon {
 
@@ -33,5 +35,20 @@ class SolverDiverged : public Error {
  public:
   explicit SolverDiverged(const std::string& what) : Error(what) {}
 };
+
+/// `bytes` as printable ASCII, for quoting input (file contents, tokens, JSON keys and values,
+/// file names, third-party messages) in an error message: bytes 0x20..0x7e stay, except that a
+/// backslash is doubled; tab, line feed and carriage return become `\t`, `\n`, `\r`; every other
+/// byte (NUL, ESC and the other control characters, DEL, and every byte >= 0x80, so also UTF-8)
+/// becomes `\xHH`. So a crafted file cannot put control sequences on a user's terminal. At most
+/// `max_len` bytes of `bytes` are quoted; when there are more, "..." follows. Pure; never throws
+/// anything but std::bad_alloc.
+std::string printable(std::string_view bytes, std::size_t max_len = std::string_view::npos);
+
+/// A whole message made safe for a terminal, for the last line of defence where messages are
+/// printed (the `balloon` command): line feeds, printable ASCII (backslashes unchanged, so text that
+/// printable() escaped stays as it is) and well-formed UTF-8 of printable characters stay; control
+/// characters (C0 but the line feed, DEL, C1 such as U+009B) and malformed UTF-8 become `\xHH`.
+std::string terminal_safe(std::string_view message);
 
 }  // namespace balloon

@@ -84,7 +84,7 @@ int run_check(const CheckArgs& args) {
       if (r == "degenerate") opt.remove_degenerate = true;
       else if (r == "stitch") opt.stitch = true;
       else if (r == "all") opt.remove_degenerate = opt.stitch = true;
-      else throw InvalidInput("--repair takes degenerate, stitch or all, not '" + r + "'");
+      else throw InvalidInput("--repair takes degenerate, stitch or all, not '" + printable(r, 40) + "'");
     }
     opt.reader = args.reader == "native" ? MeshReader::Native
                  : args.reader == "assimp" ? MeshReader::Assimp
@@ -161,20 +161,20 @@ int run_check(const CheckArgs& args) {
     }
     j["seconds"] = {{"load", secs(t0, t1)}, {"validate", secs(t1, t2)},
                     {"measure", secs(t2, t3)}, {"cgal_reference", secs(t3, t4)}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', true, nlohmann::json::error_handler_t::replace) << "\n";  // ASCII: safe on a terminal
     return report.is_valid_envelope() ? kOk : kInvalidMesh;
   }
 
   if (from_file) {
-    std::printf("envelope   %s (%s, read by %s): %ld vertices, %ld polygons", args.mesh.c_str(),
-                import_report.format.c_str(), import_report.reader.c_str(),
+    std::printf("envelope   %s (%s, read by %s): %ld vertices, %ld polygons", printable(args.mesh).c_str(),
+                printable(import_report.format).c_str(), import_report.reader.c_str(),
                 import_report.file_vertices, import_report.file_polygons);
     if (import_report.parts > 1) std::printf(" in %d parts", import_report.parts);
     std::printf("\n");
     for (const ImportStep& st : import_report.steps)
       std::printf("import     %s: %s\n", st.name.c_str(), st.detail.c_str());
   } else {
-    std::printf("envelope   %s (radius %g m)\n", args.mesh.c_str(), r);
+    std::printf("envelope   %s (radius %g m)\n", printable(args.mesh).c_str(), r);
   }
   std::printf("size       %ld vertices, %ld faces, %ld edges, %ld component(s), genus %d\n",
               report.vertices, report.faces, report.edges, report.components, report.genus);

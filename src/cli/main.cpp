@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <sstream>
 
 #include "balloon/errors.hpp"
 #include "cli/commands.hpp"
@@ -19,22 +20,28 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    // CLI11's messages quote the arguments (which may be file names): through terminal_safe too.
+    std::ostringstream out, err;
+    const int code = app.exit(e, out, err);
+    std::cout << balloon::terminal_safe(out.str());
+    std::cerr << balloon::terminal_safe(err.str());
     return code == 0 ? 0 : balloon::cli::kBadInput;
   }
+  // Messages quote input with balloon::printable(); terminal_safe() is the last line of defence
+  // against control characters from anything that did not (e.g. a std::filesystem error's path).
   try {
     return run ? run() : balloon::cli::kBadInput;
   } catch (const balloon::InvalidInput& e) {
-    std::cerr << "balloon: " << e.what() << "\n";
+    std::cerr << "balloon: " << balloon::terminal_safe(e.what()) << "\n";
     return balloon::cli::kBadInput;
   } catch (const balloon::IoError& e) {
-    std::cerr << "balloon: " << e.what() << "\n";
+    std::cerr << "balloon: " << balloon::terminal_safe(e.what()) << "\n";
     return balloon::cli::kBadInput;
   } catch (const balloon::SolverDiverged& e) {
-    std::cerr << "balloon: " << e.what() << "\n";
+    std::cerr << "balloon: " << balloon::terminal_safe(e.what()) << "\n";
     return balloon::cli::kFailure;
   } catch (const std::exception& e) {
-    std::cerr << "balloon: internal error: " << e.what() << "\n";
+    std::cerr << "balloon: internal error: " << balloon::terminal_safe(e.what()) << "\n";
     return balloon::cli::kFailure;
   }
 }

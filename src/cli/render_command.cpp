@@ -58,12 +58,12 @@ int run_render(const RenderArgs& a) {
   if (!a.rest.empty()) {
     load(a.rest, a.radius, F0V, F0);
     if (F0.rows() != F.rows() || F0V.rows() != V.rows() || F0 != F)
-      throw InvalidInput(a.rest + " has other faces than " + a.mesh + ": the rest mesh must be the one the frame was simulated from");
+      throw InvalidInput(printable(a.rest) + " has other faces than " + printable(a.mesh) + ": the rest mesh must be the one the frame was simulated from");
     const TriMesh rest(F0V, F0);
     strain = vertex_max_of_edges(rest, edge_strains(rest, V));
   }
   render_png(a.out, V, F, a.rest.empty() ? nullptr : &strain, o);
-  std::cout << "wrote " << a.out << " (" << a.width << " x " << a.height << ")";
+  std::cout << "wrote " << printable(a.out) << " (" << a.width << " x " << a.height << ")";
   if (!a.rest.empty()) std::cout << ", strain " << strain.minCoeff() << " .. " << strain.maxCoeff();
   std::cout << "\n";
   return kOk;

@@ -323,7 +323,7 @@ void render_charts(const std::string& dir) {
     const fs::path gp = d / (name + ".gp");
     write_file_atomically(gp.string(), script);
     const std::string cmd = "cd '" + d.string() + "' && gnuplot '" + gp.filename().string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw IoError(gp.string() + ": gnuplot failed (is gnuplot-nox installed?)");
+    if (std::system(cmd.c_str()) != 0) throw IoError(printable(gp.string()) + ": gnuplot failed (is gnuplot-nox installed?)");
     std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
   };
   const std::string head = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset key outside right font ',8'\nset grid\nset logscale xy\n";

@@ -77,7 +77,7 @@ int icosphere_spec_level(const std::string& spec) {
     used = 0;
   }
   if (rest.empty() || used != rest.size())
-    throw InvalidInput("'" + spec + "' is not a mesh spec: write icosphere:LEVEL with LEVEL 0.." +
+    throw InvalidInput("'" + printable(spec, 80) + "' is not a mesh spec: write icosphere:LEVEL with LEVEL 0.." +
                        std::to_string(kMaxIcosphereLevel) + ", or give a mesh file");
   return level;
 }

@@ -19,7 +19,7 @@ PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) 
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_RemoveComponent | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
-    throw IoError(path + ": assimp could not read it (" + importer.GetErrorString() +
+    throw IoError(printable(path) + ": assimp could not read it (" + printable(importer.GetErrorString(), 300) +
                   "); check that the file is a complete mesh in a format assimp knows");
   }
   PolygonSoup soup;
@@ -32,7 +32,7 @@ PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) 
     nf += scene->mMeshes[m]->mNumFaces;
   }
   if (nv > limits.max_vertices || nf > limits.max_faces) {
-    throw IoError(path + ": " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+    throw IoError(printable(path) + ": " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
                   " faces exceed the limit (" + std::to_string(limits.max_vertices) + " / " +
                   std::to_string(limits.max_faces) + "); decimate the mesh or raise the limit");
   }
@@ -45,7 +45,7 @@ PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) 
       const aiVector3D& p = mesh->mVertices[i];
       for (const double c : {static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)})
         if (!std::isfinite(c) || std::abs(c) > limits.max_coordinate)
-          throw IoError(path + ": vertex " + std::to_string(base + static_cast<int>(i)) +
+          throw IoError(printable(path) + ": vertex " + std::to_string(base + static_cast<int>(i)) +
                         " has a coordinate that is not finite or beyond " +
                         std::to_string(static_cast<long long>(limits.max_coordinate)) + "; fix the file or its units");
       soup.V.row(base + static_cast<int>(i)) << p.x, p.y, p.z;

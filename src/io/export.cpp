@@ -111,7 +111,7 @@ AtomicWriter::AtomicWriter(std::string path) : path_(std::move(path)) {
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
   fd_ = ::mkstemp(tmpl.data());
-  if (fd_ < 0) throw IoError(path_ + ": cannot be written (" + std::strerror(errno) + ")");
+  if (fd_ < 0) throw IoError(printable(path_) + ": cannot be written (" + std::strerror(errno) + ")");
   tmp_ = tmpl;
 }
 
@@ -126,7 +126,7 @@ void AtomicWriter::fail(const char* what, int err) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   ::unlink(tmp_.c_str());
-  throw IoError(path_ + ": " + what + " (" + std::strerror(err) + "); nothing was written");
+  throw IoError(printable(path_) + ": " + what + " (" + std::strerror(err) + "); nothing was written");
 }
 
 void AtomicWriter::write(const std::string& bytes) {
@@ -148,7 +148,7 @@ void AtomicWriter::flush() {
 }
 
 void AtomicWriter::commit() {
-  if (fd_ < 0) throw IoError(path_ + ": already written");
+  if (fd_ < 0) throw IoError(printable(path_) + ": already written");
   flush();
   if (::fsync(fd_) != 0 && errno != EINVAL) fail("write failed", errno);
   const mode_t mask = ::umask(0);
@@ -159,12 +159,12 @@ void AtomicWriter::commit() {
   if (::close(fd) != 0) {
     const int err = errno;
     ::unlink(tmp_.c_str());
-    throw IoError(path_ + ": write failed (" + std::strerror(err) + "); nothing was written");
+    throw IoError(printable(path_) + ": write failed (" + std::strerror(err) + "); nothing was written");
   }
   if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp_.c_str());
-    throw IoError(path_ + ": cannot be put in place (" + std::strerror(err) + "); nothing was written");
+    throw IoError(printable(path_) + ": cannot be put in place (" + std::strerror(err) + "); nothing was written");
   }
 }
 
@@ -186,7 +186,7 @@ MeshFormat mesh_format_for(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".obj" || ext == ".OBJ") return MeshFormat::Obj;
   if (ext == ".ply" || ext == ".PLY") return MeshFormat::PlyBinary;
-  throw InvalidInput(path + ": balloon writes .obj and .ply meshes, not '" + ext + "'");
+  throw InvalidInput(printable(path) + ": balloon writes .obj and .ply meshes, not '" + printable(ext) + "'");
 }
 
 std::string frame_file_name(long index, MeshFormat format) {

@@ -41,7 +41,7 @@ const char* repair_hint(DefectKind kind) {
 
 std::string ImportReport::describe() const {
   std::ostringstream s;
-  s << path << " (" << format << ", read by " << reader << "): " << file_vertices << " vertices, "
+  s << printable(path) << " (" << printable(format) << ", read by " << reader << "): " << file_vertices << " vertices, "
     << file_polygons << " polygons";
   if (parts > 1) s << " in " << parts << " parts";
   s << "\n";

@@ -19,9 +19,14 @@
 namespace balloon {
 namespace {
 
+/// Throws "NAME, WHERE: WHAT". `name` (a file name) is escaped here; callers escape what they quote
+/// from the file in `where` and `what` (printable(), errors.hpp).
 [[noreturn]] void fail(const std::string& name, const std::string& where, const std::string& what) {
-  throw IoError(name + (where.empty() ? "" : ", " + where) + ": " + what);
+  throw IoError(printable(name) + (where.empty() ? "" : ", " + where) + ": " + what);
 }
+
+/// Bytes of the file quoted in a message: printable, at most 40 of them.
+std::string quote(std::string_view bytes) { return printable(bytes, 40); }
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
 
@@ -166,7 +171,7 @@ PolygonSoup parse_obj(std::string_view text, const std::string& name, const Read
         long idx = 0;
         if (!parse_long(t, idx) || idx == 0)
           fail(name, at_line(lines.number()),
-               "face corner '" + std::string(tok[k]) + "' is not a vertex index (1-based, or negative "
+               "face corner '" + quote(tok[k]) + "' is not a vertex index (1-based, or negative "
                "to count back)");
         const long zero_based = idx > 0 ? idx - 1 : nv + idx;
         if (zero_based < 0 || zero_based > limits.max_vertices)
@@ -210,7 +215,7 @@ PolygonSoup parse_off(std::string_view text, const std::string& name, const Read
   if (head.size() < 3 || head.compare(head.size() - 3, 3, "OFF") != 0 || head == "4OFF" ||
       head == "nOFF")
     fail(name, at_line(lines.number()),
-         "an OFF file starts with 'OFF' (got '" + head.substr(0, 40) + "'); is the extension right?");
+         "an OFF file starts with 'OFF' (got '" + quote(head) + "'); is the extension right?");
   std::vector<std::string_view> counts(tok.begin() + 1, tok.end());
   if (!counts.empty() && counts[0] == "BINARY")
     fail(name, at_line(lines.number()), "binary OFF is not supported; save it as ASCII OFF");
@@ -242,12 +247,12 @@ PolygonSoup parse_off(std::string_view text, const std::string& name, const Read
                          " faces: it is truncated");
     long n = 0;
     if (!parse_long(tok[0], n) || n < 1 || static_cast<size_t>(n) + 1 > tok.size())
-      fail(name, at_line(lines.number()), "a face is 'n i1 … in' with n indices");
+      fail(name, at_line(lines.number()), "a face is 'n i1 ... in' with n indices");
     std::vector<int> poly(static_cast<size_t>(n));
     for (long k = 0; k < n; ++k) {
       long idx = 0;
       if (!parse_long(tok[static_cast<size_t>(k) + 1], idx) || idx < 0 || idx >= nv)
-        fail(name, at_line(lines.number()), "face index '" + std::string(tok[static_cast<size_t>(k) + 1]) +
+        fail(name, at_line(lines.number()), "face index '" + quote(tok[static_cast<size_t>(k) + 1]) +
                                                 "' is not a vertex (0.." + std::to_string(nv - 1) + ")");
       poly[static_cast<size_t>(k)] = static_cast<int>(idx);
     }
@@ -342,7 +347,7 @@ class PlyStream {
     double x = 0;
     if (!parse_double(body_.substr(s, pos_ - s), x))
       fail(name_, "byte " + std::to_string(s + header_),
-           "'" + std::string(body_.substr(s, std::min<size_t>(pos_ - s, 40))) + "' is not a number");
+           "'" + quote(body_.substr(s, pos_ - s)) + "' is not a number");
     return x;
   }
 
@@ -376,7 +381,7 @@ PolygonSoup parse_ply(std::string_view text, const std::string& name, const Read
       if (tok[1] == "ascii") format = 0;
       else if (tok[1] == "binary_little_endian") format = 1;
       else if (tok[1] == "binary_big_endian") format = 2;
-      else fail(name, at_line(lines.number()), "unknown PLY format '" + std::string(tok[1]) + "'");
+      else fail(name, at_line(lines.number()), "unknown PLY format '" + quote(tok[1]) + "'");
     } else if (tok[0] == "element") {
       PlyElement e;
       if (tok.size() < 3 || !parse_long(tok[2], e.count) || e.count < 0)
@@ -398,7 +403,7 @@ PolygonSoup parse_ply(std::string_view text, const std::string& name, const Read
       }
       elements.back().props.push_back(p);
     } else {
-      fail(name, at_line(lines.number()), "unknown header line '" + std::string(line.substr(0, 40)) + "'");
+      fail(name, at_line(lines.number()), "unknown header line '" + quote(line) + "'");
     }
   }
   if (!ended) fail(name, "", "the header has no 'end_header': the file is truncated or not PLY");
@@ -413,7 +418,7 @@ PolygonSoup parse_ply(std::string_view text, const std::string& name, const Read
     // Every item takes at least one byte (binary) or two characters (ASCII): a count larger than
     // that is a lie, caught before anything is allocated.
     if (static_cast<size_t>(e.count) > in.remaining())
-      fail(name, "element '" + e.name + "'",
+      fail(name, "element '" + quote(e.name) + "'",
            "the header promises " + std::to_string(e.count) + " items but the file is shorter: it is truncated");
     const bool is_vertex = e.name == "vertex";
     const bool is_face = e.name == "face";
@@ -443,7 +448,7 @@ PolygonSoup parse_ply(std::string_view text, const std::string& name, const Read
         if (prop.is_list) {
           const double n = in.read(prop.count_type);
           if (!(n >= 0) || n > static_cast<double>(in.remaining()) + 1)
-            fail(name, std::string("element '") + e.name + "' item " + std::to_string(item),
+            fail(name, "element '" + quote(e.name) + "' item " + std::to_string(item),
                  "a list length of " + std::to_string(n) + " is impossible here");
           const auto len = static_cast<size_t>(n);
           for (size_t j = 0; j < len; ++j) {
@@ -554,7 +559,7 @@ PolygonSoup parse_stl(std::string_view text, const std::string& name, const Read
     } else if (tok[0] == "outer" || tok[0] == "endloop" || tok[0] == "endsolid") {
       // structure only
     } else {
-      fail(name, at_line(lines.number()), "unexpected '" + std::string(tok[0].substr(0, 40)) + "' in ASCII STL");
+      fail(name, at_line(lines.number()), "unexpected '" + quote(tok[0]) + "' in ASCII STL");
     }
   }
   if (in_facet) fail(name, "", "the file ends inside a facet: it is truncated");
@@ -585,7 +590,7 @@ PolygonSoup parse_mesh(std::string_view bytes, const std::string& format, const 
   else if (format == "off") soup = parse_off(bytes, name, limits);
   else if (format == "ply") soup = parse_ply(bytes, name, limits);
   else if (format == "stl") soup = parse_stl(bytes, name, limits);
-  else fail(name, "", "balloon's own readers know obj, off, ply and stl, not '" + format + "'");
+  else fail(name, "", "balloon's own readers know obj, off, ply and stl, not '" + printable(format) + "'");
   soup.reader = "balloon";
   return soup;
 }
@@ -594,23 +599,23 @@ PolygonSoup read_mesh_file(const std::string& path, MeshReader reader, const Rea
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw IoError(path + ": no such file; check the path");
-  if (fs::is_directory(st)) throw IoError(path + ": is a directory, not a mesh file");
+  if (ec || !fs::exists(st)) throw IoError(printable(path) + ": no such file; check the path");
+  if (fs::is_directory(st)) throw IoError(printable(path) + ": is a directory, not a mesh file");
   const std::string ext = file_extension(path);
   const bool native = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
   if (reader == MeshReader::Native && !native)
-    throw IoError(path + ": balloon's own readers know .obj, .off, .ply and .stl, not '." + ext + "'");
+    throw IoError(printable(path) + ": balloon's own readers know .obj, .off, .ply and .stl, not '." + printable(ext) + "'");
   if (reader == MeshReader::Assimp || (reader == MeshReader::Auto && !native)) {
     std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw IoError(path + ": cannot be opened for reading (" + std::strerror(errno) + ")");
-    if (probe.peek() == std::ifstream::traits_type::eof()) throw IoError(path + ": the file is empty");
+    if (!probe) throw IoError(printable(path) + ": cannot be opened for reading (" + std::strerror(errno) + ")");
+    if (probe.peek() == std::ifstream::traits_type::eof()) throw IoError(printable(path) + ": the file is empty");
     return detail::read_with_assimp(path, limits);
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot be opened for reading (" + std::strerror(errno) + ")");
+  if (!in) throw IoError(printable(path) + ": cannot be opened for reading (" + std::strerror(errno) + ")");
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  if (in.bad()) throw IoError(path + ": read error (" + std::strerror(errno) + ")");
+  if (in.bad()) throw IoError(printable(path) + ": read error (" + std::strerror(errno) + ")");
   const std::string bytes = buffer.str();
   return parse_mesh(bytes, ext, path, limits);
 }

@@ -84,10 +84,10 @@ void write_png(const std::string& path, const Image& img) {
   std::string bytes;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) throw IoError(path + ": cannot start the PNG encoder");
+  if (!png || !info) throw IoError(printable(path) + ": cannot start the PNG encoder");
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw IoError(path + ": PNG encoding failed");
+    throw IoError(printable(path) + ": PNG encoding failed");
   }
   png_set_write_fn(
       png, &bytes,

@@ -118,7 +118,7 @@ Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
   } else {
     const double p = air.pressure + scene.fill_overpressure;
     if (!(p > 0))
-      throw InvalidInput(scene.name + ": 'gas.fill.overpressure' " + std::to_string(scene.fill_overpressure) +
+      throw InvalidInput(printable(scene.name, 80) + ": 'gas.fill.overpressure' " + std::to_string(scene.fill_overpressure) +
                          " Pa leaves no positive absolute pressure (ambient " + std::to_string(air.pressure) + " Pa)");
     gas.moles = p * env.rest_volume / (kGasConstant * gas.temperature);
   }
@@ -192,7 +192,7 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir))
-    throw IoError(options.out_dir + ": cannot create the output directory (" + ec.message() + ")");
+    throw IoError(printable(options.out_dir) + ": cannot create the output directory (" + ec.message() + ")");
 
   TriMesh mesh = scene_mesh(scene);
   EnvelopeModel env = make_envelope(std::move(mesh), scene.envelope_mass, scene.material);
@@ -310,7 +310,8 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
 std::string format_report(const RunSummary& s) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "scene      %s\nenvelope   %s: %ld vertices, %ld faces\n", s.scene.c_str(), s.mesh.c_str(), s.vertices, s.faces);
+  std::snprintf(line, sizeof line, "scene      %s\nenvelope   %s: %ld vertices, %ld faces\n", printable(s.scene, 120).c_str(),
+                printable(s.mesh, 200).c_str(), s.vertices, s.faces);
   o << line;
   std::snprintf(line, sizeof line, "solver     %s, dt %.3g s x %d substeps (explicit stability limit 2/w_max %.3g s)\n",
                 s.integrator.c_str(), s.dt, s.substeps, s.stability_limit);
@@ -347,7 +348,7 @@ std::string format_report(const RunSummary& s) {
                 s.max_volume, s.peak_gauge, s.max_strain, d.volume, d.gauge, d.centroid.z(), d.velocity.norm());
   o << line;
   std::snprintf(line, sizeof line, "cost       %ld steps in %.2f s wall (%.3f ms per step)\noutput     %s/: summary.json, timeseries.csv, %ld frames\n",
-                s.steps, s.wall_time, s.steps ? 1e3 * s.wall_time / static_cast<double>(s.steps) : 0.0, s.out_dir.c_str(), s.frames);
+                s.steps, s.wall_time, s.steps ? 1e3 * s.wall_time / static_cast<double>(s.steps) : 0.0, printable(s.out_dir).c_str(), s.frames);
   o << line;
   return o.str();
 }

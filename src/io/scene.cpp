@@ -16,6 +16,10 @@ namespace {
 
 using nlohmann::json;
 
+/// How far a scene's ambient density may stray from the ideal gas law of its pressure and
+/// temperature (relative).
+constexpr double kAirLawTolerance = 0.01;
+
 std::string num(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", x);
@@ -30,7 +34,8 @@ class Reader {
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& why) const {
-    throw InvalidInput(file_ + ": '" + where(key) + "' " + why);
+    // The file name and the key path (its keys may come from the file) are quoted printable.
+    throw InvalidInput(printable(file_) + ": '" + printable(where(key), 80) + "' " + why);
   }
   std::string where(const std::string& key) const {
     if (key.empty()) return path_.empty() ? "(top level)" : path_;
@@ -85,7 +90,7 @@ class Reader {
     if (!options.count(s)) {
       std::string list;
       for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-      fail(key, "must be one of " + list + ", got \"" + s + "\"");
+      fail(key, "must be one of " + list + ", got \"" + printable(s, 40) + "\"");
     }
     return s;
   }
@@ -94,7 +99,7 @@ class Reader {
     if (!has(key)) return fallback;
     const json& v = j_.at(key);
     if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
-      fail(key, "must be an array of three numbers [x, y, z], got " + v.dump().substr(0, 60));
+      fail(key, "must be an array of three numbers [x, y, z], got " + printable(v.dump(), 60));
     Eigen::Vector3d out(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(out(k))) fail(key, "must be finite");
@@ -186,16 +191,20 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       }
     }
     std::string what = e.what();
-    const size_t colon = what.rfind(": ");
+    // "[json.exception.parse_error.101] parse error at line 1, column 7: <reason>": the first ": "
+    // ends the position (the reason may hold one too: "...; last read: '...'").
+    const size_t bracket = what.find("] ");
+    const size_t colon = what.find(": ", bracket == std::string::npos ? 0 : bracket);
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw InvalidInput(name + ", line " + std::to_string(line) + ", column " + std::to_string(col) +
-                       ": the scene is not valid JSON (" + what + ")");
+    // nlohmann's message quotes the bytes it read last: quoted printable like every input.
+    throw InvalidInput(printable(name) + ", line " + std::to_string(line) + ", column " + std::to_string(col) +
+                       ": the scene is not valid JSON (" + printable(what, 200) + ")");
   } catch (const json::exception& e) {
     // e.g. a number too large for a double (out_of_range 406)
     std::string what = e.what();
     const size_t bracket = what.find("] ");
     if (bracket != std::string::npos) what = what.substr(bracket + 2);
-    throw InvalidInput(name + ": the scene is not valid JSON (" + what + ")");
+    throw InvalidInput(printable(name) + ": the scene is not valid JSON (" + printable(what, 200) + ")");
   }
   Scene s = default_scene();
   s.name = name;
@@ -268,11 +277,41 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     const std::string model = a.choice("model", "constant", {"constant", "standard_atmosphere"});
     s.environment.ambient.model = model == "constant" ? Ambient::Model::Constant : Ambient::Model::StandardAtmosphere;
     AirState& c = s.environment.ambient.constant;
+    const bool has_p = a.has("pressure"), has_t = a.has("temperature"), has_rho = a.has("density");
     c.pressure = a.positive("pressure", c.pressure, "Pa");
     c.temperature = a.positive("temperature", c.temperature, "K");
     c.density = a.positive("density", c.density, "kg/m^3");
-    if (model == "standard_atmosphere" && (a.has("pressure") || a.has("density") || a.has("temperature")))
+    if (model == "standard_atmosphere" && (has_p || has_rho || has_t))
       a.fail("", "sets pressure/density/temperature, which the standard atmosphere computes from altitude");
+    // Constant air obeys the ideal gas law. The pressure is given or 101325 Pa; of temperature and
+    // density, what is not given follows from the rest (nothing given: the standard sea-level air,
+    // 288.15 K and 1.225 kg/m^3, which the law reproduces to 2e-5); both given must agree with it.
+    double law = c.density;  // what the law gives for the density
+    {
+      detail::FpTrapGuard guard;  // absurd magnitudes overflow to inf or 0 here: refused below
+      if (!has_rho && (has_p || has_t)) c.density = ideal_gas_air_density(c.pressure, c.temperature);
+      else if (has_rho && !has_t) c.temperature = c.pressure * kAirMolarMass / (kGasConstant * c.density);
+      else if (has_rho && has_t) law = ideal_gas_air_density(c.pressure, c.temperature);
+    }
+    if (!(std::isfinite(c.density) && c.density > 0 && std::isfinite(c.temperature) && c.temperature > 0 &&
+          std::isfinite(law) && law > 0))
+      a.fail(has_rho ? "density" : "temperature",
+             "makes air the ideal gas law cannot hold (pressure " + num(c.pressure) + " Pa, temperature " +
+                 num(c.temperature) + " K, density " + num(c.density) + " kg/m^3): check the values and their units");
+    if (has_rho && has_t) {
+      const double off = c.density / law - 1.0;
+      if (!(std::abs(off) <= kAirLawTolerance)) {
+        char pct[32];
+        std::snprintf(pct, sizeof pct, "%.3g%% ", 100 * std::abs(off));
+        a.fail("density", num(c.density) + " kg/m^3 is " + pct + (off > 0 ? "above" : "below") +
+                              " what the ideal gas law gives for pressure " + num(c.pressure) + " Pa" +
+                              (has_p ? "" : " (the default)") + " and temperature " + num(c.temperature) +
+                              " K, rho = p M/(R T) = " + num(law) + " kg/m^3 (M = " + num(kAirMolarMass) +
+                              " kg/mol, R = " + num(kGasConstant) +
+                              " J/(mol K)): give only two of ambient.pressure, ambient.temperature and "
+                              "ambient.density (the third follows), or make the three agree within 1%");
+      }
+    }
     a.finish();
   }
   {
@@ -317,17 +356,17 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   }
   top.finish();
   if (s.duration / s.solver.dt > 1e9)
-    throw InvalidInput(name + ": 'solver.duration' / 'solver.dt' is more than 1e9 steps; raise dt or shorten the run");
+    throw InvalidInput(printable(name) + ": 'solver.duration' / 'solver.dt' is more than 1e9 steps; raise dt or shorten the run");
   return s;
 }
 
 Scene load_scene(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError(path + ": no such scene file; check the path");
-  if (fs::is_directory(path, ec)) throw IoError(path + ": is a directory, not a scene file");
+  if (!fs::exists(path, ec)) throw IoError(printable(path) + ": no such scene file; check the path");
+  if (fs::is_directory(path, ec)) throw IoError(printable(path) + ": is a directory, not a scene file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot be opened for reading");
+  if (!in) throw IoError(printable(path) + ": cannot be opened for reading");
   std::ostringstream buf;
   buf << in.rdbuf();
   Scene s = parse_scene(buf.str(), path);
@@ -391,7 +430,9 @@ std::string scene_to_json(const Scene& s) {
                  {"frame_format", format_name(s.frame_format)},
                  {"series_every", s.series_every},
                  {"render", s.render}};
-  return j.dump(2);
+  // ASCII only (\u escapes), so a name or mesh path from a file cannot put control sequences on
+  // the terminal of --print-scene; it parses back to the same scene.
+  return j.dump(2, ' ', true);
 }
 
 }  // namespace balloon

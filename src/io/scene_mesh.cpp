@@ -15,7 +15,7 @@ TriMesh scene_mesh(const Scene& s, ImportReport* report) {
   try {
     level = icosphere_spec_level(s.mesh);
   } catch (const InvalidInput& e) {
-    throw InvalidInput(s.name + ": 'envelope.mesh': " + e.what());
+    throw InvalidInput(printable(s.name, 80) + ": 'envelope.mesh': " + e.what());
   }
   TriMesh m;
   if (level >= 0) {
@@ -29,7 +29,7 @@ TriMesh scene_mesh(const Scene& s, ImportReport* report) {
   }
   const double faces = static_cast<double>(m.num_faces()) * std::pow(4.0, s.subdivide);
   if (faces > static_cast<double>(s.import.limits.max_faces))
-    throw InvalidInput(s.name + ": 'envelope.subdivide' " + std::to_string(s.subdivide) + " would make " +
+    throw InvalidInput(printable(s.name, 80) + ": 'envelope.subdivide' " + std::to_string(s.subdivide) + " would make " +
                        std::to_string(static_cast<long long>(faces)) + " faces, over the limit of " +
                        std::to_string(s.import.limits.max_faces) + ": subdivide less, or raise envelope.import.max_faces");
   for (int k = 0; k < s.subdivide; ++k) m = subdivide_midpoint(m);

@@ -1,6 +1,7 @@
 // libFuzzer target: mesh import from bytes. The first byte picks the format (obj, off, ply, stl);
 // the rest is the file. Any input must either parse or throw balloon::IoError: never crash, hang,
-// read out of bounds or allocate without bound. A parsed soup then goes through triangulation and
+// read out of bounds or allocate without bound, and a message must be printable ASCII (no byte of
+// the input reaches a terminal raw). A parsed soup then goes through triangulation and
 // welding, whose results must index valid vertices.
 #include <cstdint>
 #include <cstdlib>
@@ -26,8 +27,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const balloon::WeldResult w = balloon::weld_vertices(soup.V, 0.0);
     for (int i : w.map)
       if (i < 0 || i >= w.V.rows()) std::abort();
-  } catch (const balloon::IoError&) {
-  } catch (const balloon::InvalidInput&) {
+  } catch (const balloon::Error& e) {
+    // IoError or InvalidInput; its message quotes the input as printable ASCII only.
+    for (const char* c = e.what(); *c; ++c)
+      if (static_cast<unsigned char>(*c) < 0x20 || static_cast<unsigned char>(*c) > 0x7e) std::abort();
   }
   return 0;
 }

@@ -145,3 +145,52 @@ TEST_CASE("read_mesh_file: missing file, directory, empty file, unknown extensio
   CHECK(file_extension("a/b/C.PLY") == "ply");
   CHECK(file_extension("noext") == "");
 }
+
+namespace {
+/// The message parse_mesh refuses `bytes` with ("(accepted)" if it does not).
+std::string refusal(const std::string& bytes, const std::string& format, const std::string& name = "m") {
+  try {
+    parse_mesh(bytes, format, name);
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+bool has_raw_control(const std::string& s) {
+  for (const char c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("Readers quote the file's bytes in messages as printable text: ESC, CR, NUL, 0xff escaped", "[reader][printable]") {
+  using namespace std::string_literals;
+  // A binary STL whose header starts with "solid" (common) is read as ASCII STL and refused at
+  // its first binary token.
+  const std::string s = refusal("solid x\n\x1b[31m\0\xff\x91W\r\n"s, "stl", "a.stl");
+  CHECK(s == "a.stl, line 2: unexpected '\\x1b[31m\\x00\\xff\\x91W' in ASCII STL");
+  CHECK_FALSE(has_raw_control(s));
+  const std::string o = refusal("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \x1b]0;title\x07\n", "obj", "a.obj");
+  CHECK(o == "a.obj, line 4: face corner '\\x1b]0;title\\x07' is not a vertex index (1-based, or negative to count back)");
+  const std::string off = refusal("\x1b[2JOF\n", "off", "a.off");
+  CHECK(off == "a.off, line 1: an OFF file starts with 'OFF' (got '\\x1b[2JOF'); is the extension right?");
+  const std::string off2 = refusal("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 \x9b""2\n", "off", "a.off");
+  CHECK_THAT(off2, Catch::Contains("face index '\\x9b2' is not a vertex"));
+  const std::string ply = refusal("ply\nformat ascii 1.0\nelement \x1b[5m 2\nend_header\n", "ply", "a.ply");
+  CHECK_THAT(ply, Catch::StartsWith("a.ply, element '\\x1b[5m': the header promises 2 items"));
+  const std::string ply2 = refusal("ply\nformat \xff\xfe 1.0\nend_header\n", "ply", "a.ply");
+  CHECK_THAT(ply2, Catch::Contains("unknown PLY format '\\xff\\xfe'"));
+  const std::string ply3 = refusal("ply\nformat ascii 1.0\n\x1b[8mhidden\nend_header\n", "ply", "a.ply");
+  CHECK_THAT(ply3, Catch::Contains("unknown header line '\\x1b[8mhidden'"));
+  const std::string ply4 = refusal("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                                   "property float z\nend_header\n0 0 \x1b[1m\n", "ply", "a.ply");
+  CHECK_THAT(ply4, Catch::Contains("'\\x1b[1m' is not a number"));
+  for (const std::string& m : {o, off, off2, ply, ply2, ply3, ply4}) CHECK_FALSE(has_raw_control(m));
+  // Quotes are cut at 40 bytes of the file.
+  const std::string longer = refusal("solid\n" + std::string(100, 'Z') + "\n", "stl");
+  CHECK_THAT(longer, Catch::Contains("'" + std::string(40, 'Z') + "...'"));
+  // The file name and the format are escaped too.
+  CHECK_THAT(refusal("", "obj", "evil\x1b[31m\r.obj"), Catch::StartsWith("evil\\x1b[31m\\r.obj: the file is empty"));
+  CHECK_THAT(refusal("x", "\x1b[0m", "m"), Catch::Contains("not '\\x1b[0m'"));
+  CHECK_THROWS_WITH(read_mesh_file("/nonexistent/\x1b[31mx.obj"), Catch::StartsWith("/nonexistent/\\x1b[31mx.obj: no such file"));
+}

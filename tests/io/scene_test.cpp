@@ -173,3 +173,152 @@ TEST_CASE("The new solver and envelope keys round-trip with non-default values",
   CHECK(again.tolerance == 0.01);
   CHECK_THROWS_WITH(parse_scene(R"({"solver": {"tolerance": 1.5}})", "bad.json"), Catch::Contains("solver.tolerance"));
 }
+
+namespace {
+// The ideal gas law for dry air, written out here: rho = p M / (R T), M = 0.0289644 kg/mol
+// (USSA 1976), R = 8.31446261815324 J/(mol K) (CODATA 2018).
+double air_density(double p, double T) { return p * 0.0289644 / (8.31446261815324 * T); }
+}  // namespace
+
+TEST_CASE("Constant ambient air obeys the ideal gas law: density follows pressure and temperature", "[scene][ambient]") {
+  // Nothing given: the standard sea-level air, whose three numbers agree with the law to 2e-5.
+  const AirState d = parse_scene("{}", "d.json").environment.ambient.constant;
+  CHECK(d.pressure == 101325.0);
+  CHECK(d.temperature == 288.15);
+  CHECK(d.density == 1.225);
+  CHECK(d.density == Approx(air_density(101325.0, 288.15)).epsilon(2e-5));
+  CHECK(parse_scene("{}", "d.json").environment.ambient.constant.density == default_scene().environment.ambient.constant.density);
+
+  const AirState hot = parse_scene(R"({"ambient": {"temperature": 313.15}})", "hot.json").environment.ambient.constant;
+  CHECK(hot.pressure == 101325.0);
+  CHECK(hot.density == Approx(air_density(101325.0, 313.15)).epsilon(1e-9));
+  CHECK(hot.density == Approx(1.12718).epsilon(1e-5));  // a 40 C day: 8% thinner than at 15 C
+
+  const AirState high = parse_scene(R"({"ambient": {"pressure": 70000, "temperature": 268.15}})", "high.json").environment.ambient.constant;
+  CHECK(high.density == Approx(air_density(70000.0, 268.15)).epsilon(1e-9));
+  const AirState low_p = parse_scene(R"({"ambient": {"pressure": 80000}})", "p.json").environment.ambient.constant;
+  CHECK(low_p.temperature == 288.15);
+  CHECK(low_p.density == Approx(air_density(80000.0, 288.15)).epsilon(1e-9));
+
+  // Density given: it is used as given, and the temperature follows from it and the pressure.
+  const AirState thin = parse_scene(R"({"ambient": {"density": 1.0}})", "rho.json").environment.ambient.constant;
+  CHECK(thin.density == 1.0);
+  CHECK(thin.pressure == 101325.0);
+  CHECK(air_density(thin.pressure, thin.temperature) == Approx(1.0).epsilon(1e-9));
+  CHECK(thin.temperature == Approx(352.97).epsilon(1e-4));
+
+  // All three given and agreeing within 1%: kept as given (1.2 is 0.6% below the law's 1.2073).
+  const AirState near = parse_scene(R"({"ambient": {"pressure": 101325, "temperature": 292.4, "density": 1.2}})", "ok.json")
+                            .environment.ambient.constant;
+  CHECK(near.density == 1.2);
+  CHECK(near.temperature == 292.4);
+}
+
+TEST_CASE("Ambient pressure, temperature and density that disagree with the ideal gas law are refused", "[scene][ambient]") {
+  auto msg = [](const std::string& text) {
+    try {
+      parse_scene(text, "air.json");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  // 1.3 kg/m^3 at 101325 Pa and 288.15 K is 6.1% above the law's 1.22498.
+  const std::string m = msg(R"({"ambient": {"pressure": 101325, "temperature": 288.15, "density": 1.3}})");
+  CHECK_THAT(m, Catch::StartsWith("air.json: 'ambient.density' 1.3 kg/m^3 is 6.12% above what the ideal gas law gives"));
+  CHECK_THAT(m, Catch::Contains("give only two of ambient.pressure, ambient.temperature and ambient.density"));
+  // The default pressure counts: density and temperature alone must agree with it too.
+  CHECK_THAT(msg(R"({"ambient": {"temperature": 250, "density": 1.225}})"),
+             Catch::Contains("'ambient.density' 1.225 kg/m^3 is 13.2% below") && Catch::Contains("101325 Pa (the default)"));
+  // Just inside and just outside 1%.
+  const double law = air_density(90000, 280);
+  auto scene = [](double rho) {
+    return R"({"ambient": {"pressure": 90000, "temperature": 280, "density": )" + std::to_string(rho) + "}}";
+  };
+  CHECK(msg(scene(law * 1.0099)) == "(accepted)");
+  CHECK(msg(scene(law * 0.9901)) == "(accepted)");
+  CHECK_THAT(msg(scene(law * 1.0101)), Catch::Contains("'ambient.density'"));
+  CHECK_THAT(msg(scene(law * 0.9899)), Catch::Contains("'ambient.density'"));
+  // The standard atmosphere computes all three from altitude.
+  CHECK_THAT(msg(R"({"ambient": {"model": "standard_atmosphere", "temperature": 300}})"), Catch::Contains("standard atmosphere computes"));
+}
+
+TEST_CASE("The printed scene (--print-scene) shows the resolved ambient air, which reads back unchanged", "[scene][ambient]") {
+  const Scene s = parse_scene(R"({"ambient": {"temperature": 303.15}})", "warm.json");
+  const auto j = nlohmann::json::parse(scene_to_json(s));
+  CHECK(j["ambient"]["pressure"].get<double>() == 101325.0);
+  CHECK(j["ambient"]["temperature"].get<double>() == 303.15);
+  CHECK(j["ambient"]["density"].get<double>() == Approx(air_density(101325.0, 303.15)).epsilon(1e-9));
+  const Scene again = parse_scene(scene_to_json(s), "again.json");
+  CHECK(again.environment.ambient.constant.density == s.environment.ambient.constant.density);
+  CHECK(scene_to_json(again) == scene_to_json(s));
+  const Scene thin = parse_scene(R"({"ambient": {"density": 0.9}})", "thin.json");
+  CHECK(scene_to_json(parse_scene(scene_to_json(thin), "again.json")) == scene_to_json(thin));
+}
+
+TEST_CASE("The ambient density is the air the balloon feels: buoyancy scales with it", "[scene][ambient][runner]") {
+  // A sealed balloon with no rubber weight to speak of, no drag: its initial upward acceleration
+  // is (rho_air V g - m g) / m, so doubling the temperature at the same pressure halves rho_air.
+  auto lift = [](const std::string& ambient) {
+    Scene s = parse_scene(R"({"envelope": {"mesh": "icosphere:1", "mass": 0.004},
+                              "gas": {"inflow": 0, "molar_mass": 0, "fill": {"overpressure": 0}},
+                              "drag": {"cd": 0}, "ambient": )" + ambient + R"(,
+                              "solver": {"duration": 0.002, "dt": 0.002}})", "lift.json");
+    const EnvelopeModel env = make_envelope(scene_mesh(s), s.envelope_mass, s.material);
+    Simulation sim = make_scene_simulation(s, env, scene_gas(s, env));
+    const double v0 = sim.diagnostics().velocity.z();
+    sim.step();
+    const double V = sim.diagnostics().volume;
+    return std::make_pair((sim.diagnostics().velocity.z() - v0) / 0.002, V);
+  };
+  const auto [a15, V15] = lift(R"({"temperature": 288.15})");
+  const auto [a30, V30] = lift(R"({"temperature": 576.3})");
+  const double g = 9.80665, m = 0.004;
+  CHECK(a15 == Approx((air_density(101325, 288.15) * V15 * g - m * g) / m).epsilon(0.02));
+  CHECK(a30 == Approx((air_density(101325, 576.3) * V30 * g - m * g) / m).epsilon(0.02));
+}
+
+TEST_CASE("Scene messages quote keys, values, file names and JSON errors as printable text", "[scene][printable]") {
+  auto msg = [](const std::string& text, const std::string& name = "bad.json") {
+    try {
+      parse_scene(text, name);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  auto raw_control = [](const std::string& s) {
+    for (const char c : s)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return true;
+    return false;
+  };
+  const std::string key = msg(R"({"solver": {"d\u001b[31mt": 1}})");
+  CHECK_THAT(key, Catch::Contains("'solver.d\\x1b[31mt' is not a known key"));
+  CHECK_FALSE(raw_control(key));
+  const std::string choice = msg(R"({"drag": {"area": "\r\u001b]0;x\u0007\u00e9"}})");
+  CHECK_THAT(choice, Catch::Contains("got \"\\r\\x1b]0;x\\x07\\xc3\\xa9\""));
+  CHECK_FALSE(raw_control(choice));
+  const std::string syntax = msg("{\"a\": \x1b[31m}");
+  CHECK_THAT(syntax, Catch::Contains("line 1, column 7: the scene is not valid JSON (syntax error while parsing value"));
+  CHECK_THAT(syntax, Catch::Contains("<U+001B>"));
+  CHECK_FALSE(raw_control(syntax));
+  const std::string utf8 = msg("{\"a\": \"\xff\"}");
+  CHECK_THAT(utf8, Catch::Contains("ill-formed UTF-8 byte; last read: '\"\\xff'"));
+  const std::string name = msg(R"({"solver": {"dt": 0}})", "evil\x1b[2J\r.json");
+  CHECK_THAT(name, Catch::StartsWith("evil\\x1b[2J\\r.json: 'solver.dt' must be > 0"));
+  CHECK_FALSE(raw_control(name));
+  const Scene named = parse_scene(R"({"name": "\u001b[31mred\u009b"})", "n.json");
+  const std::string printed = scene_to_json(named);
+  CHECK_THAT(printed, Catch::Contains(R"("name": "\u001b[31mred\u009b")"));
+  CHECK(parse_scene(printed, "again.json").name == named.name);
+}
+
+TEST_CASE("Ambient values beyond what the ideal gas law can relate are refused, not overflowed", "[scene][ambient]") {
+  // Under the test main's floating-point traps an overflow would abort here.
+  CHECK_THROWS_WITH(parse_scene(R"({"ambient": {"density": 1e-320}})", "tiny.json"),
+                    Catch::StartsWith("tiny.json: 'ambient.density' makes air the ideal gas law cannot hold"));
+  CHECK_THROWS_WITH(parse_scene(R"({"ambient": {"pressure": 1e308, "temperature": 1e-300}})", "huge.json"),
+                    Catch::Contains("'ambient.temperature' makes air the ideal gas law cannot hold"));
+  CHECK_THROWS_WITH(parse_scene(R"({"ambient": {"pressure": 1e308, "temperature": 1e-300, "density": 1}})", "all.json"),
+                    Catch::Contains("'ambient.density' makes air the ideal gas law cannot hold"));
+}

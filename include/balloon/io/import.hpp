@@ -56,7 +56,8 @@ struct ImportReport {
   std::vector<ImportStep> steps;
   bool accepted() const { return final.is_valid_envelope(); }
   /// Multi-line human-readable account: the steps, then the verdict with each defect's sentence
-  /// and the option that would fix it, where there is one.
+  /// and the option that would fix it, where there is one. The path and format are quoted with
+  /// printable() (errors.hpp).
   std::string describe() const;
 };
 

@@ -70,7 +70,9 @@ Scene parse_scene(const std::string& text, const std::string& name);
 /// Reads and parses a scene file. Throws IoError if it cannot be read, InvalidInput as above.
 Scene load_scene(const std::string& path);
 
-/// The scene as JSON text (every key, with its value): what `balloon simulate --print-scene` shows.
+/// The scene as JSON text (every key, with its value as resolved, e.g. the constant ambient's
+/// density from the ideal gas law; ASCII only, \u escapes for the rest): what
+/// `balloon simulate --print-scene` shows.
 std::string scene_to_json(const Scene& scene);
 
 /// The envelope mesh of a scene: an icosphere, or the imported file (scaled). Throws

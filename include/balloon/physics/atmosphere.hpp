@@ -34,4 +34,14 @@ struct Ambient {
   }
 };
 
+/// Molar mass of dry air, kg/mol (USSA 1976).
+constexpr double kAirMolarMass = 0.0289644;
+
+/// Density of dry air at `pressure` (Pa) and `temperature` (K) by the ideal gas law
+/// ρ = p M / (R T), M = kAirMolarMass, R = kGasConstant: 1.22498 kg/m³ at 101325 Pa and 288.15 K.
+/// The constant ambient of a scene takes its density from here unless the scene gives it.
+inline double ideal_gas_air_density(double pressure, double temperature) {
+  return pressure * kAirMolarMass / (kGasConstant * temperature);
+}
+
 }  // namespace balloon
