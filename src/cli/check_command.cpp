@@ -51,7 +51,10 @@ nlohmann::json counts_json(const ValidationReport& report) {
   counts["non_manifold_vertices"] = report.non_manifold_vertices;
   counts["orientation_conflicts"] = report.orientation_conflicts;
   counts["inward_components"] = report.inward_components;
-  counts["self_intersecting_pairs"] = report.self_intersecting_pairs;
+  // null, not -1, where the self-intersection test did not run.
+  counts["self_intersecting_pairs"] = report.self_intersections_checked()
+                                          ? nlohmann::json(report.self_intersecting_pairs)
+                                          : nlohmann::json(nullptr);
   return counts;
 }
 
@@ -61,6 +64,17 @@ double rel_diff(double a, double b) {
 }
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
+
+/// The one-line verdict: never claims the full check when self-intersections were skipped.
+std::string verdict_line(const ValidationReport& report) {
+  const char* unchecked = report.self_intersections_checked() ? "" : "self-intersections not checked";
+  if (report.is_valid_envelope())
+    return report.self_intersections_checked() ? "valid envelope"
+                                               : std::string("valid envelope (") + unchecked + ")";
+  std::string s = "NOT a valid envelope (" + std::to_string(report.defects.size()) + " defect kinds";
+  if (!report.self_intersections_checked()) s += std::string("; ") + unchecked;
+  return s + ")";
+}
 
 int run_check(const CheckArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -118,7 +132,11 @@ int run_check(const CheckArgs& args) {
   if (args.json) {
     nlohmann::json j;
     j["mesh"] = args.mesh;
+    // "valid": no defect among the checks that ran; "self_intersections_checked" says whether
+    // those included CGAL's self-intersection test (false with --no-self-intersections).
     j["valid"] = report.is_valid_envelope();
+    j["self_intersections_checked"] = report.self_intersections_checked();
+    j["verdict"] = verdict_line(report);
     j["vertices"] = report.vertices;
     j["faces"] = report.faces;
     j["edges"] = report.edges;
@@ -178,15 +196,18 @@ int run_check(const CheckArgs& args) {
   }
   std::printf("size       %ld vertices, %ld faces, %ld edges, %ld component(s), genus %d\n",
               report.vertices, report.faces, report.edges, report.components, report.genus);
+  const std::string pairs = report.self_intersections_checked()
+                                ? std::to_string(report.self_intersecting_pairs)
+                                : std::string("not checked");
   std::printf("checks     closed %s | manifold %s | consistently oriented %s | outward %s | "
-              "self-intersecting pairs %ld | degenerate faces %ld\n",
+              "self-intersecting pairs %s | degenerate faces %ld\n",
               yes_no(report.closed).c_str(), yes_no(report.manifold).c_str(),
               yes_no(report.consistently_oriented).c_str(), yes_no(report.outward).c_str(),
-              report.self_intersecting_pairs, report.degenerate_faces);
+              pairs.c_str(), report.degenerate_faces);
   if (report.is_valid_envelope()) {
-    std::printf("verdict    valid envelope\n");
+    std::printf("verdict    %s\n", verdict_line(report).c_str());
   } else {
-    std::printf("verdict    NOT a valid envelope (%zu defect kinds):\n", report.defects.size());
+    std::printf("verdict    %s:\n", verdict_line(report).c_str());
     for (const Defect& d : report.defects) std::printf("  - %s\n", d.message.c_str());
     if (from_file)
       for (const Defect& d : report.defects)
@@ -220,6 +241,10 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* cmd = app.add_subcommand(
       "check", "Validate an envelope mesh and compare our volume and area with CGAL's");
+  cmd->footer(
+      "Exit status: 0 when no defect was found (with --no-self-intersections: none among the "
+      "checks that ran, and the verdict says \"self-intersections not checked\"), 1 for a mesh "
+      "with defects, 2 for bad arguments or an unreadable file.");
   cmd->add_option("mesh", args->mesh,
                   "Mesh file (OBJ, PLY, STL, OFF natively; glTF/GLB and the rest through assimp), "
                   "or icosphere:LEVEL (0..6)")
@@ -248,7 +273,10 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::IsMember({"auto", "native", "assimp"}))
       ->capture_default_str();
   cmd->add_flag("--no-self-intersections", args->no_self_intersections,
-                "Skip CGAL's self-intersection test (the costly check)");
+                "Skip CGAL's self-intersection test (the costly check). The verdict then says "
+                "\"self-intersections not checked\"; in --json, self_intersections_checked is "
+                "false and counts.self_intersecting_pairs null. The exit status is still 0 when "
+                "no other defect is found");
   cmd->callback([args, &run] { run = [args] { return run_check(*args); }; });
 }
 

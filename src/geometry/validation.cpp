@@ -170,7 +170,9 @@ bool ValidationReport::has(DefectKind kind) const {
 }
 
 std::string ValidationReport::summary() const {
-  if (defects.empty()) return "valid envelope";
+  if (defects.empty())
+    return self_intersections_checked() ? "valid envelope"
+                                        : "valid envelope (self-intersections not checked)";
   std::string s;
   for (const Defect& d : defects) {
     if (!s.empty()) s += "; ";
@@ -186,6 +188,7 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   const auto nf = static_cast<size_t>(F.rows());
   r.vertices = static_cast<long>(nv);
   r.faces = static_cast<long>(nf);
+  if (!options.self_intersections) r.self_intersecting_pairs = -1;
   if (nf == 0) {
     r.unused_vertices = r.vertices;
     describe(r);

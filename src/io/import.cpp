@@ -48,7 +48,8 @@ std::string ImportReport::describe() const {
   for (const ImportStep& st : steps) s << "  " << st.name << ": " << st.detail << "\n";
   if (accepted()) {
     s << "  verdict: valid envelope (" << final.vertices << " vertices, " << final.faces
-      << " faces, genus " << final.genus << ")";
+      << " faces, genus " << final.genus
+      << (final.self_intersections_checked() ? ")" : "; self-intersections not checked)");
   } else {
     s << "  verdict: NOT a valid envelope";
     for (const Defect& d : final.defects) {

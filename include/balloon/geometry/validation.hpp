@@ -1,6 +1,17 @@
 #pragma once
 /// \file validation.hpp
 /// Envelope validation: what is wrong with a triangle mesh, counted, with what to do about it.
+///
+/// Who computes what: the combinatorial checks (duplicate and unused vertices, boundary and
+/// non-manifold edges, pinched vertices, orientation conflicts, components, genus) and the
+/// inward/outward decision (the sign of each component's signed-tetrahedron volume) are
+/// balloon's own code, written for speed. Two checks are CGAL's: degenerate faces
+/// (`CGAL::collinear`, an exact predicate) and self-intersections
+/// (`CGAL::Polygon_mesh_processing::self_intersections` on a Surface_mesh). The tests hold every
+/// answer of validate() against CGAL's own verdict on the same mesh (reference_validation.hpp:
+/// `is_polygon_soup_a_polygon_mesh`, CGAL's soup orienter, `is_closed`, `is_triangle_mesh`,
+/// `connected_components`, `is_outward_oriented` per component, `does_bound_a_volume`, ...) on
+/// every test mesh, the project's meshes and the real-mesh corpus.
 
 #include <string>
 #include <vector>
@@ -35,7 +46,8 @@ struct Defect {
   std::string message;
 };
 
-/// Everything validation found. Counts are exact; -1 means "not computed" (see the comment).
+/// Everything validation found. Counts are exact; -1 means "not computed" (only
+/// self_intersecting_pairs, when ValidationOptions::self_intersections is false).
 struct ValidationReport {
   long vertices = 0;
   long faces = 0;
@@ -49,7 +61,7 @@ struct ValidationReport {
   long non_manifold_vertices = 0;
   long orientation_conflicts = 0;
   long components = 0;             ///< connected pieces (faces joined across shared edges)
-  long self_intersecting_pairs = 0;
+  long self_intersecting_pairs = 0;  ///< CGAL's count of intersecting face pairs; -1: not checked
   bool closed = false;             ///< no boundary edge and no non-manifold edge
   bool manifold = false;           ///< no non-manifold edge or vertex
   bool consistently_oriented = false;
@@ -64,17 +76,24 @@ struct ValidationReport {
   std::vector<Defect> defects;     ///< one entry per kind present, in DefectKind order
 
   /// True when there is no defect at all (a single closed, manifold, outward, non-self-intersecting
-  /// triangle mesh with no degenerate face and no stray vertex).
+  /// triangle mesh with no degenerate face and no stray vertex). When self-intersections were
+  /// not checked (self_intersections_checked() is false) it means: no defect among the checks
+  /// that ran, and summary() says so.
   bool is_valid_envelope() const { return defects.empty(); }
+  /// False when validate() ran without the self-intersection test
+  /// (ValidationOptions::self_intersections = false): self_intersecting_pairs is then -1.
+  bool self_intersections_checked() const { return self_intersecting_pairs >= 0; }
   /// True when a defect of this kind was found.
   bool has(DefectKind kind) const;
-  /// All defect messages on one line (for exceptions).
+  /// All defect messages on one line (for exceptions); "valid envelope" without defects, or
+  /// "valid envelope (self-intersections not checked)".
   std::string summary() const;
 };
 
 /// Options for validate().
 struct ValidationOptions {
-  /// Run CGAL's self-intersection test (the costly part, parallel with TBB).
+  /// Run CGAL's self-intersection test (the costly part, parallel with TBB). When false, the
+  /// report's self_intersecting_pairs is -1 and no SelfIntersections defect can be reported.
   bool self_intersections = true;
   /// How to run it: CGAL's sequential variant, or its TBB-parallel one. Measured on 2 cores
   /// (README), the parallel variant is ~10% slower at 82k faces, so Auto picks it only on
@@ -82,9 +101,12 @@ struct ValidationOptions {
   enum class Threads { Auto, Sequential, Parallel } threads = Threads::Auto;
 };
 
-/// Validates the triangle mesh (V #V by 3, F #F by 3) through CGAL: combinatorial checks on the
-/// indices, CGAL's exact collinearity predicate for degenerate faces, CGAL's Surface_mesh and
-/// Polygon_mesh_processing for orientation, components and self-intersections.
+/// Validates the triangle mesh (V #V by 3, F #F by 3): balloon's own combinatorial checks on the
+/// indices (sorting and union-find) for vertices, edges, manifoldness, orientation conflicts and
+/// components; balloon's own per-component signed volume for inward/outward; CGAL's exact
+/// collinearity predicate for degenerate faces; CGAL's Surface_mesh and
+/// `Polygon_mesh_processing::self_intersections` for self-intersections (on the faces as given
+/// when they form a polygon mesh, else after CGAL's orient_polygon_soup: `mode`).
 /// Never throws for a defective mesh: defects are what it reports.
 /// Throws InvalidInput if an index of F is out of range or a coordinate is not finite (such a mesh
 /// cannot be measured at all).
