@@ -53,6 +53,7 @@ add_library(balloon_geometry STATIC
   src/geometry/icosphere.cpp
   src/geometry/validation.cpp
   src/geometry/reference_measures.cpp
+  src/geometry/reference_validation.cpp
   src/geometry/weld.cpp
   src/geometry/repair.cpp
   src/geometry/embree_scene.cpp
@@ -66,7 +67,7 @@ target_link_libraries(balloon_geometry
   PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb embree)
 set_source_files_properties(
   src/geometry/icosphere.cpp src/geometry/validation.cpp src/geometry/reference_measures.cpp
-  src/geometry/repair.cpp
+  src/geometry/reference_validation.cpp src/geometry/repair.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_CGAL_WARNINGS}")
 set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp src/geometry/weld.cpp
   src/geometry/embree_scene.cpp src/geometry/silhouette.cpp src/geometry/sphere_meshes.cpp

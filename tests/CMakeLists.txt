@@ -15,6 +15,7 @@ add_executable(geometry_tests
   geometry/silhouette_test.cpp
   geometry/sphere_meshes_test.cpp
   geometry/subdivide_test.cpp
+  geometry/reference_validation_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry balloon_physics)
 target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})
@@ -26,7 +27,7 @@ add_executable(io_tests
   io/mesh_reader_test.cpp
   io/export_test.cpp
   io/import_test.cpp
-  io/real_corpus_test.cpp
+  io/project_meshes_cgal_test.cpp
   io/scene_test.cpp
   io/render_test.cpp
   io/fuzz_regression_test.cpp
@@ -37,6 +38,18 @@ target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
 target_compile_definitions(io_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The corpus tests exit 77 when ../shared/meshes/real is absent: CTest reports them skipped.
 catch_discover_tests(io_tests
+  PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}" SKIP_RETURN_CODE 77)
+
+# The real-mesh corpus (../shared/meshes/real or $BALLOON_REAL_MESHES) in a binary of its own: each
+# case exits 77 where the corpus is absent, which CTest reports as skipped; no other binary needs it.
+add_executable(corpus_tests
+  io/real_corpus_test.cpp
+  io/corpus_cgal_test.cpp
+)
+target_link_libraries(corpus_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json)
+target_compile_options(corpus_tests PRIVATE ${BALLOON_WARNINGS})
+target_compile_definitions(corpus_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(corpus_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}" SKIP_RETURN_CODE 77)
 
 add_executable(physics_tests
@@ -52,6 +65,10 @@ catch_discover_tests(physics_tests)
 # The command line, exercised as a user would (exit codes, messages).
 add_test(NAME cli.check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh
   $<TARGET_FILE:balloon> ${PROJECT_SOURCE_DIR})
+# The same script's cases on the real corpus: exit 77 (skipped) where the corpus is absent.
+add_test(NAME cli.check_corpus COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli_test.sh
+  $<TARGET_FILE:balloon> ${PROJECT_SOURCE_DIR} corpus)
+set_tests_properties(cli.check_corpus PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli.simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:balloon>)

@@ -1,58 +1,29 @@
 // The real-mesh corpus (../shared/meshes/real, or $BALLOON_REAL_MESHES): 13 meshes nobody here
-// made, with CGAL's verdicts and measures in expected.json. Where the corpus is absent these
-// tests exit with status 77, which CTest reports as skipped (never as passed).
+// made, with CGAL's verdicts and measures in expected.json. Part of corpus_tests: where the corpus
+// is absent each test case exits with status 77, which CTest reports as skipped (never as passed).
 
+#include <algorithm>
 #include <catch2/catch.hpp>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "balloon/geometry/measures.hpp"
 #include "balloon/io/import.hpp"
 #include "balloon/io/mesh_reader.hpp"
+#include "support/corpus.hpp"
 
 using namespace balloon;
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-fs::path corpus_dir() {
-  if (const char* env = std::getenv("BALLOON_REAL_MESHES")) return env;
-  return fs::path(BALLOON_SOURCE_DIR) / ".." / "shared" / "meshes" / "real";
-}
-
 /// c[key], or null when the key is absent (operator[] on a const json must not miss).
 json at(const json& c, const char* key) { return c.contains(key) ? c.at(key) : json(); }
 
-const json& expected() {
-  static json j;
-  static bool loaded = false;
-  if (!loaded) {
-    const fs::path file = corpus_dir() / "expected.json";
-    if (!fs::exists(file)) {
-      std::cout << "SKIPPED: the real-mesh corpus is not at " << corpus_dir()
-                << " (set BALLOON_REAL_MESHES)\n";
-      std::exit(77);
-    }
-    std::ifstream in(file);
-    in >> j;
-    loaded = true;
-  }
-  return j;
-}
-
-const json& entry(const std::string& id) {
-  for (const json& e : expected())
-    if (e["id"] == id) return e;
-  FAIL("no entry " << id << " in expected.json");
-  static json none;
-  return none;
-}
-
-std::string path_of(const json& e) { return (corpus_dir() / e["file"].get<std::string>()).string(); }
+const json& expected() { return test::corpus_expected(); }
+const json& entry(const std::string& id) { return test::corpus_entry(id); }
+std::string path_of(const json& e) { return test::corpus_path(e); }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
 
@@ -156,19 +127,32 @@ TEST_CASE("Real corpus: the repairs a user can ask for make S10 and S11 envelope
   }
 }
 
-TEST_CASE("Real corpus: assimp reads the same surfaces (a second reader, in single precision)", "[corpus]") {
-  for (const char* id : kAccepted) {
-    const json& e = entry(id);
-    DYNAMIC_SECTION(id) {
+TEST_CASE("Real corpus: assimp reads every file to the same surface and verdict (a second reader, in single precision)", "[corpus]") {
+  for (const json& e : expected()) {
+    const std::string id = e["id"];
+    DYNAMIC_SECTION(id << " " << e["file"].get<std::string>()) {
       ImportOptions o;
       o.reader = MeshReader::Assimp;
       const ImportResult a = import_mesh(path_of(e), o);
       const ImportResult n = import_mesh(path_of(e));
       INFO(a.report.describe());
+      INFO(n.report.describe());
       CHECK(a.report.reader == "assimp");
-      CHECK(a.report.accepted());
+      CHECK(n.report.reader == "balloon");
+      CHECK(a.report.accepted() == n.report.accepted());
       CHECK(a.F.rows() == n.F.rows());
-      CHECK(rel(enclosed_volume(a.V, a.F), enclosed_volume(n.V, n.F)) < 1e-6);
+      CHECK(a.V.rows() == n.V.rows());
+      const ValidationReport& fa = a.report.final;
+      const ValidationReport& fn = n.report.final;
+      CHECK(fa.boundary_edges == fn.boundary_edges);
+      CHECK(fa.non_manifold_edges == fn.non_manifold_edges);
+      CHECK(fa.non_manifold_vertices == fn.non_manifold_vertices);
+      CHECK(fa.orientation_conflicts == fn.orientation_conflicts);
+      CHECK(fa.degenerate_faces == fn.degenerate_faces);
+      CHECK(fa.components == fn.components);
+      CHECK((fa.self_intersecting_pairs > 0) == (fn.self_intersecting_pairs > 0));
+      CHECK(rel(surface_area(a.V, a.F), surface_area(n.V, n.F)) < 1e-6);
+      if (n.report.accepted()) CHECK(rel(enclosed_volume(a.V, a.F), enclosed_volume(n.V, n.F)) < 1e-6);
     }
   }
 }
