@@ -284,13 +284,13 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     if (model == "standard_atmosphere" && (has_p || has_rho || has_t))
       a.fail("", "sets pressure/density/temperature, which the standard atmosphere computes from altitude");
     // Constant air obeys the ideal gas law. The pressure is given or 101325 Pa; of temperature and
-    // density, what is not given follows from the rest (nothing given: the standard sea-level air,
-    // 288.15 K and 1.225 kg/m^3, which the law reproduces to 2e-5); both given must agree with it.
+    // density, what is not given follows from the rest (nothing given: 288.15 K and the law's
+    // density); both given must agree with it.
     double law = c.density;  // what the law gives for the density
     {
       detail::FpTrapGuard guard;  // absurd magnitudes overflow to inf or 0 here: refused below
-      if (!has_rho && (has_p || has_t)) c.density = ideal_gas_air_density(c.pressure, c.temperature);
-      else if (has_rho && !has_t) c.temperature = c.pressure * kAirMolarMass / (kGasConstant * c.density);
+      if (!has_rho) c.density = ideal_gas_air_density(c.pressure, c.temperature);
+      else if (has_rho && !has_t) c.temperature = c.pressure / (kAirGasConstant * c.density);
       else if (has_rho && has_t) law = ideal_gas_air_density(c.pressure, c.temperature);
     }
     if (!(std::isfinite(c.density) && c.density > 0 && std::isfinite(c.temperature) && c.temperature > 0 &&
@@ -307,7 +307,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
                               " what the ideal gas law gives for pressure " + num(c.pressure) + " Pa" +
                               (has_p ? "" : " (the default)") + " and temperature " + num(c.temperature) +
                               " K, rho = p M/(R T) = " + num(law) + " kg/m^3 (M = " + num(kAirMolarMass) +
-                              " kg/mol, R = " + num(kGasConstant) +
+                              " kg/mol, R = " + num(8.31432) +
                               " J/(mol K)): give only two of ambient.pressure, ambient.temperature and "
                               "ambient.density (the third follows), or make the three agree within 1%");
       }

@@ -233,24 +233,25 @@ TEST_CASE("The new solver and envelope keys round-trip with non-default values",
 }
 
 namespace {
-// The ideal gas law for dry air, written out here: rho = p M / (R T), M = 0.0289644 kg/mol
-// (USSA 1976), R = 8.31446261815324 J/(mol K) (CODATA 2018).
-double air_density(double p, double T) { return p * 0.0289644 / (8.31446261815324 * T); }
+// The ideal gas law for dry air, written out here: rho = p M / (R T), with the 1976 standard's
+// M = 0.0289644 kg/mol and R* = 8.31432 J/(mol K).
+double air_density(double p, double T) { return p * 0.0289644 / (8.31432 * T); }
 }  // namespace
 
 TEST_CASE("Constant ambient air obeys the ideal gas law: density follows pressure and temperature", "[scene][ambient]") {
-  // Nothing given: the standard sea-level air, whose three numbers agree with the law to 2e-5.
+  // Nothing given: the standard sea-level air, 101325 Pa, 288.15 K and the law's density, which
+  // is the 1976 standard's own sea-level density, 1.2250 kg/m^3 (its Table I).
   const AirState d = parse_scene("{}", "d.json").environment.ambient.constant;
   CHECK(d.pressure == 101325.0);
   CHECK(d.temperature == 288.15);
-  CHECK(d.density == 1.225);
-  CHECK(d.density == Approx(air_density(101325.0, 288.15)).epsilon(2e-5));
+  CHECK(d.density == Approx(air_density(101325.0, 288.15)).epsilon(1e-12));
+  CHECK(d.density == Approx(1.2250).epsilon(1e-5));
   CHECK(parse_scene("{}", "d.json").environment.ambient.constant.density == default_scene().environment.ambient.constant.density);
 
   const AirState hot = parse_scene(R"({"ambient": {"temperature": 313.15}})", "hot.json").environment.ambient.constant;
   CHECK(hot.pressure == 101325.0);
   CHECK(hot.density == Approx(air_density(101325.0, 313.15)).epsilon(1e-9));
-  CHECK(hot.density == Approx(1.12718).epsilon(1e-5));  // a 40 C day: 8% thinner than at 15 C
+  CHECK(hot.density == Approx(1.12720).epsilon(1e-5));  // a 40 C day: 8% thinner than at 15 C
 
   const AirState high = parse_scene(R"({"ambient": {"pressure": 70000, "temperature": 268.15}})", "high.json").environment.ambient.constant;
   CHECK(high.density == Approx(air_density(70000.0, 268.15)).epsilon(1e-9));
@@ -281,7 +282,7 @@ TEST_CASE("Ambient pressure, temperature and density that disagree with the idea
     }
     return std::string("(accepted)");
   };
-  // 1.3 kg/m^3 at 101325 Pa and 288.15 K is 6.1% above the law's 1.22498.
+  // 1.3 kg/m^3 at 101325 Pa and 288.15 K is 6.1% above the law's 1.2250.
   const std::string m = msg(R"({"ambient": {"pressure": 101325, "temperature": 288.15, "density": 1.3}})");
   CHECK_THAT(m, Catch::StartsWith("air.json: 'ambient.density' 1.3 kg/m^3 is 6.12% above what the ideal gas law gives"));
   CHECK_THAT(m, Catch::Contains("give only two of ambient.pressure, ambient.temperature and ambient.density"));

@@ -5,15 +5,16 @@
 
 namespace balloon {
 
-/// Air at one altitude.
+/// Specific gas constant R* / M of dry air, J/(kg K) (USSA 1976: 8.31432 / 0.0289644).
+constexpr double kAirGasConstant = 8.31432 / 0.0289644;
+
+/// Air at one altitude. The default is the standard's sea-level air: 101325 Pa, 288.15 K and the
+/// density the ideal gas law gives for them, p / (R_air T) = 1.2249992 kg/m³.
 struct AirState {
   double pressure = 101325.0;   ///< Pa
   double temperature = 288.15;  ///< K
-  double density = 1.225;       ///< kg/m³
+  double density = 101325.0 / (kAirGasConstant * 288.15);  ///< kg/m³
 };
-
-/// Specific gas constant R* / M of dry air, J/(kg K) (USSA 1976: 8.31432 / 0.0289644).
-constexpr double kAirGasConstant = 8.31432 / 0.0289644;
 /// Universal gas constant used for the envelope gas, J/(mol K) (CODATA).
 constexpr double kGasConstant = 8.314462618;
 /// Standard gravity, m/s².
@@ -48,10 +49,11 @@ struct Ambient {
 constexpr double kAirMolarMass = 0.0289644;
 
 /// Density of dry air at `pressure` (Pa) and `temperature` (K) by the ideal gas law
-/// ρ = p M / (R T), M = kAirMolarMass, R = kGasConstant: 1.22498 kg/m³ at 101325 Pa and 288.15 K.
+/// ρ = p M0 / (R* T) with the 1976 standard's constants (M0 = 0.0289644 kg/mol, R* = 8.31432
+/// J/(mol K)), as standard_atmosphere() computes it: 1.2249992 kg/m³ at 101325 Pa and 288.15 K.
 /// The constant ambient of a scene takes its density from here unless the scene gives it.
 inline double ideal_gas_air_density(double pressure, double temperature) {
-  return pressure * kAirMolarMass / (kGasConstant * temperature);
+  return pressure / (kAirGasConstant * temperature);
 }
 
 }  // namespace balloon
