@@ -129,13 +129,14 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
                     dt / limit, r.ok ? "ok" : r.why.c_str(), err, r.seconds);
       }
     }
-    // (b) a balloon rising and drifting in a wind, against a fine-dt reference.
+    // (b) a balloon rising and drifting in a wind, against a fine-dt reference: velocity Verlet
+    // (second order) at 0.05 x the limit, so the reference's own error is far below every run's.
     const Gas lift = fill(env, 1.02);
     Environment air = still_air(true);
     air.wind = Eigen::Vector3d(2.0, 0.0, 0.0);
     SimulationOptions rb;
     rb.edge_damping = 0.0005;
-    rb.integrator = Integrator::SymplecticEuler;
+    rb.integrator = Integrator::VelocityVerlet;
     rb.dt = 0.05 * limit;
     const double rise_time = quick ? 0.2 : 0.5;
     const RunResult ref = run(env, lift, air, rb, rise_time);
