@@ -63,8 +63,11 @@ add_executable(corpus_tests
 target_link_libraries(corpus_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json)
 target_compile_options(corpus_tests PRIVATE ${BALLOON_WARNINGS})
 target_compile_definitions(corpus_tests PRIVATE BALLOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# (Skipped by the message, not by exit status 77: Catch2 exits with the number of failed
+# assertions, and 77 failures must not read as a skip.)
 balloon_catch_tests(corpus_tests
-  PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}" SKIP_RETURN_CODE 77)
+  PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_REGULAR_EXPRESSION "SKIPPED: the real-mesh corpus is not at")
 
 add_executable(physics_tests
   physics/potential_test.cpp
@@ -99,7 +102,7 @@ set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)
 if(TARGET balloon_bullet_peer)
   # implicit Euler settled for 2 s holds the static solver's volume to 1e-7
   add_test(NAME tools.bullet_peer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.sh
-    "implicit Euler, 2 s settled +0.00417 +(1.0000000|0.9999999)" -- $<TARGET_FILE:balloon_bullet_peer> 2)
+    "implicit Euler, 2 s settled +0\\.00417 +(1\\.0000000|0\\.9999999)" -- $<TARGET_FILE:balloon_bullet_peer> 2)
 endif()
 add_test(NAME tools.edge_kernels COMMAND balloon_edge_kernels 3)  # the alternatives' forces match the kernel's
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
@@ -107,4 +110,4 @@ add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
 
 # Each test case of each Catch2 binary is run by exactly one CTest entry, and no entry runs none.
 add_test(NAME tests.coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_coverage.py
-  ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})
+  ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})

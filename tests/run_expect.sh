@@ -3,6 +3,7 @@
 # (CTest's PASS_REGULAR_EXPRESSION alone ignores the exit status).
 # Usage: run_expect.sh EXTENDED_REGEX -- command [args...]
 set -u
+if [ "$#" -lt 3 ] || [ "$2" != "--" ]; then echo "usage: run_expect.sh REGEX -- command [args...]"; exit 2; fi
 pattern="$1"
 shift 2
 out="$("$@" 2>&1)"

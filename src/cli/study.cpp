@@ -130,7 +130,7 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
       }
     }
     // (b) a balloon rising and drifting in a wind, against a fine-dt reference: velocity Verlet
-    // (second order) at 0.05 x the limit, so the reference's own error is far below every run's.
+    // at 0.05 x the limit (first order like the others once drag acts, at a 5-18x smaller dt).
     const Gas lift = fill(env, 1.02);
     Environment air = still_air(true);
     air.wind = Eigen::Vector3d(2.0, 0.0, 0.0);

@@ -35,6 +35,9 @@ double scaling_slope(const Potential& U, const Vertices& X0, const Eigen::RowVec
   return ((X0.rowwise() - c).array() * G.array()).sum();
 }
 
+// 1.01^603 = 404: the bracket looks from 1/400 to 400 times the rest size.
+constexpr int kBracketSteps = 603;
+
 double spring_force_scale(const EnvelopeModel& env, const Vertices& X) {
   return spring_force_sums(env.rest.edges(), env.rest.rest_lengths(), env.stiffness, X).maxCoeff();
 }
@@ -52,7 +55,7 @@ EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& ga
   double slope_lo = scaling_slope(U, X0, c, lo);
   if (slope_lo < 0) {
     bool bracketed = false;
-    for (int step = 0; step < 2000 && !bracketed; ++step) {
+    for (int step = 0; step < kBracketSteps && !bracketed; ++step) {
       hi = lo * 1.01;
       const double slope_hi = scaling_slope(U, X0, c, hi);
       if (slope_hi >= 0) bracketed = true;
@@ -70,7 +73,7 @@ EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& ga
     // Under-filled: shrink instead. With gas the slope −3 p0 V0 / s + … falls without bound as
     // s → 0, so this brackets; a failure is reported all the same.
     bool bracketed = false;
-    for (int step = 0; step < 2000 && !bracketed; ++step) {
+    for (int step = 0; step < kBracketSteps && !bracketed; ++step) {
       lo = hi / 1.01;
       if (scaling_slope(U, X0, c, lo) <= 0) bracketed = true;
       else hi = lo;

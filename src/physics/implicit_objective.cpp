@@ -15,6 +15,10 @@ using detail::chunk_range;
 void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n,
                                    const Vertices& x_tilde, const Eigen::VectorXd& mass, double h, double c_edge,
                                    const double* lengths_n, int threads, const ImplicitDissipation& dissipation) {
+  // a linearisation kept from an earlier step (the chord step) belongs to this mesh and gas only
+  if (env_ != &env || (gas_ == nullptr) != (gas == nullptr) || Xl_.rows() != x_n.rows() ||
+      lateral_.size() != env.rest.edges().rows())
+    Xl_.resize(0, 3);
   env_ = &env;
   threads_ = threads;
   gas_ = gas;

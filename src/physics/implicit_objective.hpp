@@ -18,10 +18,10 @@
 /// springs, gas, edge damping (directions at x_n), air damping and drag (at the new velocity)
 /// are implicit; gravity and buoyancy (volume and air density at x_n) are explicit.
 ///
-/// A gradient is one pass over the edges, one over the faces and one over the vertices; a
-/// Hessian product is one pass over the edges (springs, damping and the gas's geometric
-/// stiffness, from what linearize cached) and one over the vertices (mass, air damping, the
-/// gas's rank-one term and the drag's rank-three term). Edges and faces run in two fixed halves,
+/// A gradient is one pass over the edges, one over the faces and one over the vertices (two more
+/// with air damping or drag); a Hessian product is one pass over the edges (springs, damping and
+/// the gas's geometric stiffness, from what linearize cached) and one over the vertices (mass,
+/// air damping and the gas's rank-one term; the drag's rank-three term adds two). Edges and faces run in two fixed halves,
 /// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex), plus a coarse
 /// correction on the whole balloon's translation when air damping or drag is on.
 

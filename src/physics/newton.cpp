@@ -44,9 +44,11 @@ class RigidProjector {
           b.row(i) = axis.cross(r).transpose();
         }
       }
-      for (int j = 0; j < count_; ++j) b -= (basis_[j].array() * b.array()).sum() * basis_[j];
+      const double before = b.norm();
+      for (int pass = 0; pass < 2; ++pass)  // twice: orthogonal to rounding even for a long, thin body
+        for (int j = 0; j < count_; ++j) b -= (basis_[j].array() * b.array()).sum() * basis_[j];
       const double norm = b.norm();
-      if (norm > 1e-12 * std::sqrt(static_cast<double>(n))) basis_[count_++] = b / norm;  // (a line: 5 modes)
+      if (norm > 1e-10 * before) basis_[count_++] = b / norm;  // (on a line only 5 modes are independent)
     }
   }
   void apply(Vertices& P) const {

@@ -113,8 +113,10 @@ TEST_CASE("Implicit objective: its minimiser satisfies backward Euler with the f
   ImplicitObjective f;
   begin(f, s);
   Vertices X = s.xt;
+  Vertices G0;
+  f.gradient(X, G0);
   NewtonOptions no;
-  no.gradient_tolerance = 1e-11;
+  no.gradient_tolerance = 1e-12 * G0.rowwise().norm().maxCoeff();  // relative to the start's forces
   no.max_iterations = 100;
   const NewtonResult r = minimize_newton(f, X, no);
   REQUIRE(r.converged);
@@ -148,4 +150,31 @@ TEST_CASE("Implicit objective: its minimiser satisfies backward Euler with the f
   }
   INFO("largest residual of backward Euler " << worst << " N against inertia forces up to " << scale << " N");
   CHECK(worst < 1e-8 * scale);
+}
+
+TEST_CASE("Implicit objective: its preconditioner is symmetric positive definite, with and without dissipation", "[physics][implicit]") {
+  // CG needs a symmetric positive definite preconditioner: block Jacobi, plus (with air damping
+  // or drag) the additive coarse correction on the translation.
+  for (const double drag : {0.0, 0.47 * 1.2 * 0.1}) {
+    const StepSetup s = moving_state(drag > 0 ? 3.0 : 0.0, drag, 9);
+    ImplicitObjective f;
+    begin(f, s);
+    const Eigen::Index n = s.xn.rows();
+    const Vertices X = s.xt + 1e-3 * random_direction(n, 12);
+    f.linearize(X);
+    for (unsigned trial = 0; trial < 3; ++trial) {
+      const Vertices r = random_direction(n, 300 + trial), q = random_direction(n, 400 + trial);
+      Vertices zr, zq;
+      f.precondition(r, zr);
+      f.precondition(q, zq);
+      INFO("drag " << drag << ": r.P(q) " << dot(r, zq) << ", q.P(r) " << dot(q, zr));
+      CHECK(dot(r, zq) == Approx(dot(q, zr)).epsilon(1e-12));
+      CHECK(dot(r, zr) > 0);
+    }
+    // a uniform residual (the translation), where the coarse correction acts
+    const Vertices T = Vertices::Constant(n, 3, 1.0);
+    Vertices zt;
+    f.precondition(T, zt);
+    CHECK(dot(T, zt) > 0);
+  }
 }

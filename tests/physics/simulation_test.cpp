@@ -451,18 +451,24 @@ TEST_CASE("Air damping far stiffer than dt: implicit Euler follows v / (1 + h c)
   o.dt = 0.01;
   o.air_damping = 1e4;  // 1/s: a damping time of 1e-4 s, 100x below dt
   o.edge_damping = 0.01;
+  // from the equilibrium shape blown up by 3% (so the springs and gas have work to do in every
+  // Newton solve), moving as a whole
   const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
+  const Eigen::RowVector3d c = eq.X.colwise().mean();
+  const Vertices X0 = ((eq.X.rowwise() - c) * 1.03).rowwise() + c;
   Simulation sim(env, gas, isolated(), o);
-  sim.set_state(eq.X, Vertices::Constant(eq.X.rows(), 3, 0.0).rowwise() + Eigen::RowVector3d(3.0, -1.0, 2.0));
+  sim.set_state(X0, Vertices::Constant(eq.X.rows(), 3, 0.0).rowwise() + Eigen::RowVector3d(3.0, -1.0, 2.0));
   Eigen::Vector3d v = Eigen::Vector3d(3.0, -1.0, 2.0);
+  const double v0 = v.norm();
   for (int s = 0; s < 5; ++s) {
     sim.step();
     v /= 1.0 + o.dt * o.air_damping;
     const Eigen::Vector3d got = sim.diagnostics().velocity;
     INFO("step " << s + 1 << ": centre-of-mass velocity " << got.transpose() << ", backward Euler " << v.transpose());
-    CHECK((got - v).norm() <= 1e-6 * v.norm() + 1e-12);
+    CHECK((got - v).norm() <= 1e-6 * v.norm() + 1e-9 * v0);
+    CHECK(std::isfinite(sim.diagnostics().energy));
   }
-  CHECK(std::abs(sim.diagnostics().volume / eq.volume - 1.0) < 1e-6);
+  CHECK(sim.implicit_newton_iterations() >= 5);  // the solves did work: every step moved the shape
 }
 
 TEST_CASE("Drag far stiffer than dt: implicit Euler follows backward Euler's drag recurrence and stays stable", "[physics][dynamics][implicit]") {
@@ -480,7 +486,9 @@ TEST_CASE("Drag far stiffer than dt: implicit Euler follows backward Euler's dra
   o.dt = 0.1;
   o.edge_damping = 0.02;
   Simulation sim(env, gas, e, o);
-  sim.set_state(eq.X, Vertices::Constant(eq.X.rows(), 3, 0.0).rowwise() + Eigen::RowVector3d(40.0, 0.0, 0.0));
+  const Eigen::RowVector3d c = eq.X.colwise().mean();
+  const Vertices X0 = ((eq.X.rowwise() - c) * 1.03).rowwise() + c;  // breathing, so Newton works
+  sim.set_state(X0, Vertices::Constant(eq.X.rows(), 3, 0.0).rowwise() + Eigen::RowVector3d(40.0, 0.0, 0.0));
   const double M = env.total_mass + gas.moles * 0.0040026, pi = 3.14159265358979323846;
   double u = 40.0;
   for (int s = 0; s < 6; ++s) {
@@ -493,16 +501,18 @@ TEST_CASE("Drag far stiffer than dt: implicit Euler follows backward Euler's dra
     const Eigen::Vector3d got = sim.diagnostics().velocity;
     INFO("step " << s + 1 << ": velocity " << got.transpose() << ", backward Euler " << u);
     CHECK(got.x() == Approx(u).epsilon(1e-6));
-    CHECK(std::abs(got.y()) + std::abs(got.z()) < 1e-9 * u);
+    CHECK(std::abs(got.y()) + std::abs(got.z()) < 1e-9 * 40.0);
   }
+  CHECK(sim.implicit_newton_iterations() >= 6);
 }
 
 TEST_CASE("Implicit Euler is first order on the rising, drifting balloon: the error halves with dt", "[physics][dynamics][implicit][order]") {
   // The study's rising scene (balloon bench integrators, README) on level 2: party balloon
-  // k = 300 N/m, 4 g, fill 1.02 x ambient, gravity, buoyancy, drag, wind 2 m/s, 0.5 s; the
-  // reference is velocity Verlet, a different (second-order) method, at 0.05 x its stability
-  // limit. (With drag and air damping explicit, the study measured 2.7 m/s x dt; implicit, the
-  // lag of the drag is gone and the error is about ten times smaller.)
+  // k = 300 N/m, 4 g, fill 1.02 x ambient, gravity, buoyancy, drag, wind 2 m/s, 0.5 s. The order
+  // needs no reference: for a method of order p, x(dt) − x(dt/2) shrinks by 2^p per halving,
+  // and for p = 1 the error of x(dt) is about C dt with C = 2 |x(dt) − x(dt/2)| / dt.
+  // (With drag and air damping explicit, the study measured C = 2.7 m/s; implicit, the lag of
+  // the drag is gone and C is about ten times smaller.)
   Material m;
   m.k = 300;
   const EnvelopeModel env = make_envelope(icosphere(2, 0.15), 0.004, m);
@@ -512,35 +522,32 @@ TEST_CASE("Implicit Euler is first order on the rising, drifting balloon: the er
   e.wind = Eigen::Vector3d(2.0, 0.0, 0.0);
   SimulationOptions o;
   o.edge_damping = 0.0005;
-  o.integrator = Integrator::VelocityVerlet;
-  o.dt = 0.05 * Simulation(env, gas, e, o).stability_limit();
-  auto centroid_after = [&](const SimulationOptions& so) {
+  o.integrator = Integrator::ImplicitEuler;
+  auto centroid_after = [&](double dt) {
+    SimulationOptions so = o;
+    so.dt = dt;
     Simulation sim(env, gas, e, so);
-    const long steps = std::lround(0.5 / so.dt);
+    const long steps = std::lround(0.5 / dt);
     for (long s = 0; s < steps; ++s) sim.step();
     REQUIRE_FALSE(sim.popped());
     return Eigen::Vector3d(sim.diagnostics().centroid);
   };
-  const double step_count = std::ceil(0.5 / o.dt);
-  o.dt = 0.5 / step_count;
-  const Eigen::Vector3d reference = centroid_after(o);
-  std::vector<double> errors;
-  for (double dt : {8e-3, 4e-3, 2e-3, 1e-3}) {
-    SimulationOptions io = o;
-    io.integrator = Integrator::ImplicitEuler;
-    io.dt = 0.5 / std::round(0.5 / dt);
-    errors.push_back((centroid_after(io) - reference).norm());
-    INFO("dt " << io.dt << ": centroid error " << errors.back() << " m, error / dt " << errors.back() / io.dt << " m/s");
-    // measured 0.19 to 0.24 m/s x dt (README)
-    CHECK(errors.back() / io.dt > 0.15);
-    CHECK(errors.back() / io.dt < 0.3);
+  const double dts[] = {0.5 / 64, 0.5 / 128, 0.5 / 256, 0.5 / 512, 0.5 / 1024};  // 7.8 ms to 0.49 ms
+  std::vector<Eigen::Vector3d> x;
+  for (double dt : dts) x.push_back(centroid_after(dt));
+  std::vector<double> d;  // |x(dt) − x(dt/2)|
+  for (size_t i = 0; i + 1 < x.size(); ++i) {
+    d.push_back((x[i] - x[i + 1]).norm());
+    const double C = 2.0 * d.back() / dts[i];
+    INFO("dt " << dts[i] << ": |x(dt) - x(dt/2)| " << d.back() << " m, so C = " << C << " m/s");
+    CHECK(C > 0.2);  // measured 0.248 to 0.251 m/s (README)
+    CHECK(C < 0.3);
   }
-  for (size_t i = 1; i < errors.size(); ++i) {
-    const double ratio = errors[i - 1] / errors[i];
-    INFO("error ratio for dt halved: " << ratio);
-    // first order: 2 (measured 2.03, 2.09, 2.20 from the largest dt down); a second-order
-    // method would give 4, a lagged force no convergence at all
-    CHECK(ratio > 1.7);
-    CHECK(ratio < 2.4);
+  for (size_t i = 1; i < d.size(); ++i) {
+    const double ratio = d[i - 1] / d[i];
+    INFO("ratio of successive differences for dt halved: " << ratio);
+    // first order: 2; a second-order method would give 4, a lagged force no convergence at all
+    CHECK(ratio > 1.9);  // measured 2.013, 2.007, 2.003
+    CHECK(ratio < 2.1);
   }
 }

@@ -2,8 +2,8 @@
 // The real-mesh corpus (../shared/meshes/real next to the source tree, or $BALLOON_REAL_MESHES):
 // 13 meshes nobody here made, with CGAL's verdicts and measures in expected.json. Only the
 // corpus_tests binary uses it. A test that needs the corpus calls corpus_expected() (or
-// corpus_entry()) first: where the corpus is absent that exits with status 77, which CTest
-// (SKIP_RETURN_CODE 77) reports as skipped, never as passed.
+// corpus_entry()) first: where the corpus is absent that prints "SKIPPED: ..." and exits with
+// status 77, which CTest (SKIP_REGULAR_EXPRESSION) reports as skipped, never as passed.
 
 #include <catch2/catch.hpp>
 #include <cstdlib>

@@ -30,7 +30,7 @@ struct EquilibriumResult {
 };
 
 /// Minimises U from the rest shape: first along uniform scaling about the vertex centroid (a
-/// bracket on dU/ds, growing or shrinking by 1% up to 2000 times, then bisection), then
+/// bracket on dU/ds, growing or shrinking by 1% up to 603 times, so from 1/400 to 400 times the rest size, then bisection), then
 /// Newton–CG in all coordinates with the rigid motions (three translations and three rotations
 /// about the current centroid, along which U is flat) projected out of every step.
 /// Throws SolverDiverged if no equilibrium is found: the uniform scaling finds no bracket (the
