@@ -371,7 +371,7 @@ void render_charts(const std::string& dir) {
                             "set xlabel 'faces'\nset ylabel 'relative error / seconds'\n"
                             "plot 'geometry.csv' using 3:4 with linespoints title 'volume error', \\\n"
                             "     'geometry.csv' using 3:5 with linespoints title 'area error', \\\n"
-                            "     'geometry.csv' using 3:6 with linespoints title 'validation (s, CGAL incl. self-intersections)', \\\n"
+                            "     'geometry.csv' using 3:6 with linespoints title 'validation (s: topology checks and CGAL self-intersections)', \\\n"
                             "     'geometry.csv' using 3:7 with linespoints title 'volume + area (s, ours)'\n");
   if (fs::exists(d / "stability.csv"))
     plot("stability", "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset grid\nset output 'stability.png'\nset key top left\n"
