@@ -66,14 +66,22 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
   last_x_ = nullptr;
 }
 
-Eigen::Vector3d ImplicitObjective::drag_velocity(const Vertices& X) const {
+Eigen::Vector3d ImplicitObjective::weighted_displacement(const Vertices& X, Eigen::Index begin, Eigen::Index end) const {
   const double* x = X.data();
   const double* xn = xn_->data();
   const double* w = env_->weight.data();
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  for (Eigen::Index i = 0; i < X.rows(); ++i)
+  for (Eigen::Index i = begin; i < end; ++i)
     for (int c = 0; c < 3; ++c) s(c) += w[i] * (x[3 * i + c] - xn[3 * i + c]);
-  return s / h_ - wind_;
+  return s;
+}
+
+Eigen::Vector3d ImplicitObjective::drag_velocity(const Vertices& X) const {
+  // in the same two halves as the gradient's sum, so both give the same u to the last bit
+  const Eigen::Index n = X.rows();
+  const auto [a0, a1] = chunk_range(n, 0, kHalves);
+  const auto [b0, b1] = chunk_range(n, 1, kHalves);
+  return (weighted_displacement(X, a0, a1) + weighted_displacement(X, b0, b1)) / h_ - wind_;
 }
 
 double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
@@ -84,6 +92,7 @@ double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
   // edges and faces in two fixed halves, each into its own buffers (on two threads when
   // threads_ = 2; the same sums either way)
   double energy_half[kHalves] = {}, six_half[kHalves] = {};
+  Eigen::Vector3d wd_half[kHalves] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // Σ w (x − x_n)
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
   for (int c = 0; c < kHalves; ++c) {
     Vertices& springs = c == 0 ? G : part_[c];  // the first half goes straight into G
@@ -94,6 +103,10 @@ double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
       gv_part_[c].setZero(n, 3);
       const auto [f0, f1] = chunk_range(nf, c, kHalves);
       six_half[c] = volume_gradient_range(F, X, ref_, f0, f1, gv_part_[c]);
+    }
+    if (kd_ > 0) {
+      const auto [v0, v1] = chunk_range(n, c, kHalves);
+      wd_half[c] = weighted_displacement(X, v0, v1);
     }
   }
   double energy = energy_half[0] + energy_half[1];
@@ -112,51 +125,53 @@ double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
   const double* mh2 = mh2_.data();
   double* g = G.data();
   double inertia = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double d2 = 0;
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Index q = 3 * i + c;
-      const double d = x[q] - xt[q];
-      d2 += d * d;
-      g[q] = g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0);
+  if (mc_.size() == 0 && !(kd_ > 0)) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        const double d = x[q] - xt[q];
+        d2 += d * d;
+        g[q] = g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0);
+      }
+      inertia += mh2[i] * d2;
     }
-    inertia += mh2[i] * d2;
+  } else {
+    // air damping: (c_air / 2h) Σ m_i |x_i − x_n,i|², gradient (c_air / h) m_i (x_i − x_n,i) =
+    // c_air m_i v_i; drag: h (k_d / 6) |u|³, gradient w_i ½ k_d |u| u (the drag force on the
+    // balloon, spread by mass), u = Σ w (x − x_n) / h − wind
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    if (kd_ > 0) {
+      const Eigen::Vector3d u = (wd_half[0] + wd_half[1]) / h_ - wind_;
+      const double speed = u.norm();
+      energy += h_ * kd_ / 6.0 * speed * speed * speed;
+      f = 0.5 * kd_ * speed * u;
+    }
+    const double* xn = xn_->data();
+    const double* w = env_->weight.data();
+    const double* mc = mc_.size() > 0 ? mc_.data() : nullptr;
+    double air = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double d2 = 0, a2 = 0;
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        const double d = x[q] - xt[q];
+        d2 += d * d;
+        double gq = g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0) + w[i] * f(c);
+        if (mc) {
+          const double dn = x[q] - xn[q];
+          a2 += dn * dn;
+          gq += mc[i] * dn;
+        }
+        g[q] = gq;
+      }
+      inertia += mh2[i] * d2;
+      if (mc) air += mc[i] * a2;
+    }
+    energy += 0.5 * air;
   }
-  if (mc_.size() > 0 || kd_ > 0) energy += dissipation_gradient(X, G);
   last_x_ = X.data();
   return energy + 0.5 * inertia;
-}
-
-double ImplicitObjective::dissipation_gradient(const Vertices& X, Vertices& G) const {
-  // air: (c_air / 2h) Σ m_i |x_i − x_n,i|², gradient (c_air / h) m_i (x_i − x_n,i) = c_air m_i v_i;
-  // drag: h (k_d / 6) |u|³, gradient w_i ½ k_d |u| u (the drag force on the balloon, spread by mass)
-  const Eigen::Index n = X.rows();
-  const double* x = X.data();
-  const double* xn = xn_->data();
-  const double* w = env_->weight.data();
-  double* g = G.data();
-  double energy = 0;
-  Eigen::Vector3d f = Eigen::Vector3d::Zero();
-  if (kd_ > 0) {
-    const Eigen::Vector3d u = drag_velocity(X);
-    const double speed = u.norm();
-    energy += h_ * kd_ / 6.0 * speed * speed * speed;
-    f = 0.5 * kd_ * speed * u;
-  }
-  const double* mc = mc_.size() > 0 ? mc_.data() : nullptr;
-  double air = 0;
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Index q = 3 * i + c;
-      double gq = w[i] * f(c);
-      if (mc) {
-        const double d = x[q] - xn[q];
-        air += mc[i] * d * d;
-        gq += mc[i] * d;
-      }
-      g[q] += gq;
-    }
-  return energy + 0.5 * air;
 }
 
 void ImplicitObjective::linearize(const Vertices& X) {
@@ -166,19 +181,6 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // The drag's rank-three term depends on the mean velocity, which a common translation
   // changes: it is linearised afresh every time (one pass over the vertices).
   if (kd_ > 0) u_lin_ = drag_velocity(X);
-  coarse_ = mc_.size() > 0 || kd_ > 0;
-  if (coarse_) {
-    // The translation block Tᵀ H T (T: the same unit move of every vertex): mass and air damping
-    // Σ (m/h² + c_air m/h), and the drag's (k_d |u| / 2h)(I + û ûᵀ) (Σ w = 1); springs, damping
-    // along edges and the gas do not resist a translation.
-    Eigen::Matrix3d C = mass_diag_.sum() * Eigen::Matrix3d::Identity();
-    const double speed = u_lin_.norm();
-    if (kd_ > 0 && speed > 0) {
-      const Eigen::Vector3d uh = u_lin_ / speed;
-      C += (0.5 * kd_ * speed / h_) * (Eigen::Matrix3d::Identity() + uh * uh.transpose());
-    }
-    coarse_inverse_ = C.inverse();
-  }
   // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
   // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
   // apart from a common translation (which changes none of it: it all depends on differences
@@ -254,7 +256,14 @@ void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
   const double* gl = gas_ ? grad_lin_.data() : nullptr;
   // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V: the second term in
   // the edge pass, the first (rank one) from ∇Vᵀ P, taken over the vertices on the way.
+  // The drag: H_ij = (k_d |u| / 2h) w_i w_j (I + û ûᵀ), so (H P)_i = w_i t with
+  // t = (k_d |u| / 2h)(s + û (û·s)), s = Σ_j w_j p_j (zero at u = 0, where |u|³ is flat to
+  // second order); s is summed over the vertices in the same halves as ∇Vᵀ P.
+  const double speed = kd_ > 0 ? u_lin_.norm() : 0.0;
+  const bool drag = speed > 0;
+  const double* w = env_->weight.data();
   double gp_half[kHalves] = {};
+  Eigen::Vector3d sw_half[kHalves] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
   for (int c = 0; c < kHalves; ++c) {
     Vertices& sum = c == 0 ? out : part_[c];  // the first half goes straight into out
@@ -268,30 +277,33 @@ void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
       for (Eigen::Index q = v0; q < v1; ++q) gp += gl[q] * p[q];
       gp_half[c] = gp;
     }
+    if (drag) {
+      const auto [v0, v1] = chunk_range(n, c, kHalves);
+      Eigen::Vector3d sw = Eigen::Vector3d::Zero();
+      for (Eigen::Index i = v0; i < v1; ++i)
+        for (int k = 0; k < 3; ++k) sw(k) += w[i] * p[3 * i + k];
+      sw_half[c] = sw;
+    }
   }
   const double s = gl ? dp_dv_ * (gp_half[0] + gp_half[1]) : 0.0;
   const double* mh2 = mass_diag_.data();  // m/h² (+ c_air m / h)
   const double* s1 = part_[1].data();
   double* o = out.data();
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const Eigen::Index q = 3 * i + c;
-      o[q] = mh2[i] * p[q] + o[q] + s1[q] - (gl ? s * gl[q] : 0.0);
-    }
-  if (kd_ > 0) {
-    // the drag: H_ij = (k_d |u| / 2h) w_i w_j (I + û ûᵀ), so (H P)_i = w_i (k_d |u| / 2h)(s + û (û·s))
-    // with s = Σ_j w_j p_j (zero at u = 0, where |u|³ is flat to second order)
-    const double* w = env_->weight.data();
-    Eigen::Vector3d sw = Eigen::Vector3d::Zero();
+  if (!drag) {
     for (Eigen::Index i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) sw(c) += w[i] * p[3 * i + c];
-    const double speed = u_lin_.norm();
-    if (speed > 0) {
-      const Eigen::Vector3d uh = u_lin_ / speed;
-      const Eigen::Vector3d t = (0.5 * kd_ * speed / h_) * (sw + uh * uh.dot(sw));
-      for (Eigen::Index i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) o[3 * i + c] += w[i] * t(c);
-    }
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        o[q] = mh2[i] * p[q] + o[q] + s1[q] - (gl ? s * gl[q] : 0.0);
+      }
+  } else {
+    const Eigen::Vector3d sw = sw_half[0] + sw_half[1];
+    const Eigen::Vector3d uh = u_lin_ / speed;
+    const Eigen::Vector3d t = (0.5 * kd_ * speed / h_) * (sw + uh * uh.dot(sw));
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Index q = 3 * i + c;
+        o[q] = mh2[i] * p[q] + o[q] + s1[q] - (gl ? s * gl[q] : 0.0) + w[i] * t(c);
+      }
   }
 }
 
@@ -308,23 +320,12 @@ void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
   const double* rr = r.data();
   const double* b = inverse_blocks_.data();
   double* zz = z.data();
-  // With air damping or drag, a coarse correction on the translation: T (Tᵀ H T)⁻¹ Tᵀ r, added
-  // (so the preconditioner stays symmetric positive definite). Block Jacobi alone sees the
-  // springs' stiffness on every vertex and barely moves the whole balloon, whose resistance
-  // is only its mass and the dissipation; without them the step's translation is x̃'s exactly.
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  if (coarse_) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) sum(c) += rr[3 * i + c];
-    t = coarse_inverse_ * sum;
-  }
   for (Eigen::Index i = 0; i < n; ++i) {
     const double* B = b + 9 * i;
     const double r0 = rr[3 * i], r1 = rr[3 * i + 1], r2 = rr[3 * i + 2];
-    zz[3 * i] = B[0] * r0 + B[1] * r1 + B[2] * r2 + t(0);
-    zz[3 * i + 1] = B[3] * r0 + B[4] * r1 + B[5] * r2 + t(1);
-    zz[3 * i + 2] = B[6] * r0 + B[7] * r1 + B[8] * r2 + t(2);
+    zz[3 * i] = B[0] * r0 + B[1] * r1 + B[2] * r2;
+    zz[3 * i + 1] = B[3] * r0 + B[4] * r1 + B[5] * r2;
+    zz[3 * i + 2] = B[6] * r0 + B[7] * r1 + B[8] * r2;
   }
 }
 

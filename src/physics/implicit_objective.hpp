@@ -22,8 +22,10 @@
 /// with air damping or drag); a Hessian product is one pass over the edges (springs, damping and
 /// the gas's geometric stiffness, from what linearize cached) and one over the vertices (mass,
 /// air damping and the gas's rank-one term; the drag's rank-three term adds two). Edges and faces run in two fixed halves,
-/// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex), plus a coarse
-/// correction on the whole balloon's translation when air damping or drag is on.
+/// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex). (A coarse
+/// correction on the translation was tried for air damping and drag and dropped: once the
+/// step starts from the centre of mass's exact step, it changed no CG count on the default
+/// scene and three of 86 on a drag-dominated one, for a pass per CG iteration.)
 
 #include <Eigen/Core>
 
@@ -70,8 +72,8 @@ class ImplicitObjective final : public Objective {
   double edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin, Eigen::Index end);
   template <bool kDamped, bool kGas>
   void edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin, Eigen::Index end) const;
-  /// Adds the gradient of the air damping and drag terms to G; returns their energy.
-  double dissipation_gradient(const Vertices& X, Vertices& G) const;
+  /// Σ_{begin ≤ i < end} w_i (x_i − x_n,i).
+  Eigen::Vector3d weighted_displacement(const Vertices& X, Eigen::Index begin, Eigen::Index end) const;
   /// u(X) = Σ w_i (x_i − x_n,i) / h − wind.
   Eigen::Vector3d drag_velocity(const Vertices& X) const;
 
@@ -86,8 +88,6 @@ class ImplicitObjective final : public Objective {
   // mh2_ = m/h², mc_ = c_air m/h (empty without air damping), mass_diag_ = their sum
   Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d u_lin_ = Eigen::Vector3d::Zero();   // u at the linearisation
-  bool coarse_ = false;                                // the translation's coarse correction is on
-  Eigen::Matrix3d coarse_inverse_ = Eigen::Matrix3d::Identity();  // (Tᵀ H T)⁻¹
   Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
   Vertices un_, u_, Xl_, grad_lin_, scratch_;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
