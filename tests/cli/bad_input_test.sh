@@ -109,7 +109,7 @@ row mesh_over_face_limit 2 "1002528 faces exceed the limit of 500000" -- "$ballo
 printf '{\n  "solver": {\n    "dt": 0.001,\n  }\n}\n' > "$tmp/malformed.json"
 row scene_malformed_json 2 "malformed.json, line 4, column 3: the scene is not valid JSON" -- "$balloon" simulate "$tmp/malformed.json" --out "$tmp/o1"
 printf '{"solver": {"dtt": 0.001}}' > "$tmp/unknown.json"
-row scene_unknown_key 2 "'solver.dtt' is not a known key here" -- "$balloon" simulate "$tmp/unknown.json" --out "$tmp/o2"
+row scene_unknown_key 2 "'solver.dtt' is not a known key here \\(known: after_pop, dt, duration, integrator, substeps, threads, tolerance\\)" -- "$balloon" simulate "$tmp/unknown.json" --out "$tmp/o2"
 printf '{"material": {"k": "stiff"}}' > "$tmp/type.json"
 row scene_wrong_type 2 "'material.k' must be a number, got a string" -- "$balloon" simulate "$tmp/type.json" --out "$tmp/o3"
 printf '{"envelope": {"mesh": "nowhere.obj"}}' > "$tmp/nomesh.json"
