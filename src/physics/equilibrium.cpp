@@ -12,19 +12,6 @@
 namespace balloon {
 namespace {
 
-struct PotentialObjective : Objective {
-  Potential& U;
-  explicit PotentialObjective(Potential& u) : U(u) {}
-  double value(const Vertices& X) override { return U.energy(X); }
-  double gradient(const Vertices& X, Vertices& G) override { return U.gradient(X, G); }
-  void linearize(const Vertices& X) override { U.linearize(X); }
-  void hessian_times(const Vertices& P, Vertices& out) override { U.hessian_times(P, out); }
-  Eigen::VectorXd hessian_diagonal() override {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * U.envelope().rest.num_vertices());
-    U.add_hessian_diagonal(d);
-    return d;
-  }
-};
 
 /// d/ds U(c + s (X0 − c)): the derivative of the energy along uniform scaling about the centroid.
 double scaling_slope(const Potential& U, const Vertices& X0, const Eigen::RowVector3d& c, double s) {

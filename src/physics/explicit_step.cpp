@@ -38,8 +38,9 @@ void Simulation::fused_evaluate(const double* before, double* lengths) {
       chunk_grad_[c].setZero();
     }
     const auto [e0, e1] = chunk_range(ne, c, kChunks);
-    surveys[c] = spring_damping_survey(E, env_.rest.rest_lengths(), env_.stiffness, opt_.edge_damping, X_, Vel_, e0, e1,
-                                       before, lengths, chunk_force_[c]);
+    surveys[c] =
+        spring_damping_survey(E, env_.rest.rest_lengths(), env_.stiffness, opt_.edge_damping, X_,
+                              Vel_, e0, e1, before, lengths, chunk_force_[c]);
     const auto [f0, f1] = chunk_range(nf, c, kChunks);
     six[c] = volume_gradient_range(F, X_, fused_ref_, f0, f1, chunk_grad_[c]);
   }
@@ -67,8 +68,8 @@ namespace {
 /// mass-weighted position and velocity, and the plain position sum (the vertex centroid).
 struct VertexSums {
   double probe = 0, mv2 = 0, mass = 0;
-  Eigen::Vector3d mv = Eigen::Vector3d::Zero(), wx = Eigen::Vector3d::Zero(), wv = Eigen::Vector3d::Zero(),
-                  x = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mv = Eigen::Vector3d::Zero(), wx = Eigen::Vector3d::Zero(),
+                  wv = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::Zero();
   void add(const VertexSums& o) {
     probe += o.probe;
     mv2 += o.mv2;
@@ -111,7 +112,9 @@ void Simulation::fused_substep(double h) {
   double gauge = 0;
   auto load = [&] {
     whole = whole_force(X_, fused_centroid_, fused_velocity_, fused_volume_);
-    gauge = popped() ? 0.0 : gas_.pressure(fused_volume_) - envr_.ambient.at(fused_centroid_.z()).pressure;
+    gauge = popped()
+                ? 0.0
+                : gas_.pressure(fused_volume_) - envr_.ambient.at(fused_centroid_.z()).pressure;
     chunks_dirty_ = false;
   };
   auto acceleration = [&](Eigen::Index i, int k, const double* vel) {
@@ -190,7 +193,8 @@ void Simulation::fused_substep(double h) {
   fused_centroid_ = total.wx;
   fused_velocity_ = total.wv;
   lengths_.resize(env_.rest.num_edges());
-  fused_evaluate(lengths_prev_.size() == lengths_.size() ? lengths_prev_.data() : nullptr, lengths_.data());
+  fused_evaluate(lengths_prev_.size() == lengths_.size() ? lengths_prev_.data() : nullptr,
+                 lengths_.data());
   if (verlet) {
     load();  // at the new positions and the half-step velocity
     double* acc = A_.data();

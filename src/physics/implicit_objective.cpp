@@ -12,9 +12,11 @@ namespace balloon {
 
 using detail::chunk_range;
 
-void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n,
-                                   const Vertices& x_tilde, const Eigen::VectorXd& mass, double h, double c_edge,
-                                   const double* lengths_n, int threads, const ImplicitDissipation& dissipation) {
+void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient,
+                                   const Vertices& x_n, const Vertices& x_tilde,
+                                   const Eigen::VectorXd& mass, double h, double c_edge,
+                                   const double* lengths_n, int threads,
+                                   const ImplicitDissipation& dissipation) {
   // a linearisation kept from an earlier step (the chord step) belongs to this mesh and gas only
   if (env_ != &env || (gas_ == nullptr) != (gas == nullptr) || Xl_.rows() != x_n.rows() ||
       lateral_.size() != env.rest.edges().rows())
@@ -50,7 +52,9 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
     for (Eigen::Index e = 0; e < E.rows(); ++e) {
       const int i = ed[2 * e], j = ed[2 * e + 1];
       for (int c = 0; c < 3; ++c) u[3 * e + c] = x[3 * j + c] - x[3 * i + c];
-      if (!lengths_n) inv[e] = std::sqrt(u[3 * e] * u[3 * e] + u[3 * e + 1] * u[3 * e + 1] + u[3 * e + 2] * u[3 * e + 2]);
+      if (!lengths_n)
+        inv[e] = std::sqrt(u[3 * e] * u[3 * e] + u[3 * e + 1] * u[3 * e + 1] +
+                           u[3 * e + 2] * u[3 * e + 2]);
     }
     const double* L = lengths_n ? lengths_n : inv;
     for (Eigen::Index e = 0; e < E.rows(); ++e) inv[e] = 1.0 / L[e];
@@ -66,7 +70,8 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
   last_x_ = nullptr;
 }
 
-Eigen::Vector3d ImplicitObjective::weighted_displacement(const Vertices& X, Eigen::Index begin, Eigen::Index end) const {
+Eigen::Vector3d ImplicitObjective::weighted_displacement(const Vertices& X, Eigen::Index begin,
+                                                         Eigen::Index end) const {
   const double* x = X.data();
   const double* xn = xn_->data();
   const double* w = env_->weight.data();
@@ -92,13 +97,15 @@ double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
   // edges and faces in two fixed halves, each into its own buffers (on two threads when
   // threads_ = 2; the same sums either way)
   double energy_half[kHalves] = {}, six_half[kHalves] = {};
-  Eigen::Vector3d wd_half[kHalves] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // Σ w (x − x_n)
+  Eigen::Vector3d wd_half[kHalves] = {Eigen::Vector3d::Zero(),
+                                      Eigen::Vector3d::Zero()};  // Σ w (x − x_n)
 #pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
   for (int c = 0; c < kHalves; ++c) {
     Vertices& springs = c == 0 ? G : part_[c];  // the first half goes straight into G
     springs.setZero(n, 3);
     const auto [e0, e1] = chunk_range(m, c, kHalves);
-    energy_half[c] = c_h_ > 0 ? edge_gradient<true>(X, springs, e0, e1) : edge_gradient<false>(X, springs, e0, e1);
+    energy_half[c] = c_h_ > 0 ? edge_gradient<true>(X, springs, e0, e1)
+                              : edge_gradient<false>(X, springs, e0, e1);
     if (gas) {
       gv_part_[c].setZero(n, 3);
       const auto [f0, f1] = chunk_range(nf, c, kHalves);
@@ -157,7 +164,8 @@ double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
         const Eigen::Index q = 3 * i + c;
         const double d = x[q] - xt[q];
         d2 += d * d;
-        double gq = g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0) + w[i] * f(c);
+        double gq =
+            g[q] + s1[q] + mh2[i] * d - (gas ? gauge * (gv0[q] + gv1[q]) : 0.0) + w[i] * f(c);
         if (mc) {
           const double dn = x[q] - xn[q];
           a2 += dn * dn;
@@ -196,7 +204,8 @@ void ImplicitObjective::linearize(const Vertices& X) {
       for (int c = 0; c < 3; ++c) shift[c] += x[3 * i + c] - xl[3 * i + c];
     for (double& t : shift) t /= static_cast<double>(n);
     bool close = true;
-    for (Eigen::Index q = 0; q < 3 * n && close; ++q) close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
+    for (Eigen::Index q = 0; q < 3 * n && close; ++q)
+      close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
     if (close) return;
   }
   min_rest_ = rest.minCoeff();
@@ -214,7 +223,8 @@ void ImplicitObjective::linearize(const Vertices& X) {
   double* blk = blocks_.data();
   for (Eigen::Index e = 0; e < m; ++e) {
     const int i = ed[2 * e], j = ed[2 * e + 1];
-    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1],
+                 dz = x[3 * j + 2] - x[3 * i + 2];
     const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double ue[3] = {dx / L, dy / L, dz / L};
     for (int c = 0; c < 3; ++c) u[3 * e + c] = ue[c];
@@ -235,7 +245,8 @@ void ImplicitObjective::linearize(const Vertices& X) {
   }
   if (gas_) {
     grad_lin_.setZero(n, 3);
-    const double V = volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_lin_) / 6.0;
+    const double V =
+        volume_gradient_range(env_->rest.F(), X, ref_, 0, env_->rest.F().rows(), grad_lin_) / 6.0;
     gauge_ = gas_->pressure(V) - p_amb_;
     dp_dv_ = gas_->dpressure_dvolume(V);
     // −(p − p_amb) ∇²V in edge blocks: wv_e × p_j on i and −wv_e × p_i on j.
@@ -243,10 +254,12 @@ void ImplicitObjective::linearize(const Vertices& X) {
   }
   inverse_blocks_.resize(n, 9);
   for (Eigen::Index i = 0; i < n; ++i) {
-    Eigen::Matrix3d B = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(blocks_.row(i).data());
+    Eigen::Matrix3d B =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(blocks_.row(i).data());
     B.diagonal().array() += mass_diag_(i);
     if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));  // dp/dV < 0: adds
-    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()) = B.inverse();
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()) =
+        B.inverse();
   }
 }
 
@@ -269,8 +282,12 @@ void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
     Vertices& sum = c == 0 ? out : part_[c];  // the first half goes straight into out
     sum.setZero(n, 3);
     const auto [e0, e1] = chunk_range(m, c, kHalves);
-    if (c_h_ > 0) gas_ ? edge_hessian_times<true, true>(P, sum, e0, e1) : edge_hessian_times<true, false>(P, sum, e0, e1);
-    else gas_ ? edge_hessian_times<false, true>(P, sum, e0, e1) : edge_hessian_times<false, false>(P, sum, e0, e1);
+    if (c_h_ > 0)
+      gas_ ? edge_hessian_times<true, true>(P, sum, e0, e1)
+           : edge_hessian_times<true, false>(P, sum, e0, e1);
+    else
+      gas_ ? edge_hessian_times<false, true>(P, sum, e0, e1)
+           : edge_hessian_times<false, false>(P, sum, e0, e1);
     if (gl) {
       const auto [v0, v1] = chunk_range(3 * n, c, kHalves);
       double gp = 0;
@@ -332,7 +349,8 @@ void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
 /// Springs and edge damping: adds their gradient to G, writes L_e to lengths_, returns
 /// their energy ½ k (L − L0)² + (c / 2h) (ê_n·(Δx_j − Δx_i))², Δx = x − x_n.
 template <bool kDamped>
-double ImplicitObjective::edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin, Eigen::Index end) {
+double ImplicitObjective::edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin,
+                                        Eigen::Index end) {
   const Edges& E = env_->rest.edges();
   const int* ed = E.data();
   const double* x = X.data();
@@ -346,7 +364,8 @@ double ImplicitObjective::edge_gradient(const Vertices& X, Vertices& G, Eigen::I
   double energy = 0;
   for (Eigen::Index e = begin; e < end; ++e) {
     const int i = ed[2 * e], j = ed[2 * e + 1];
-    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1],
+                 dz = x[3 * j + 2] - x[3 * i + 2];
     const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
     len[e] = L;
     const double s = L - r[e];
@@ -354,16 +373,21 @@ double ImplicitObjective::edge_gradient(const Vertices& X, Vertices& G, Eigen::I
     const double t = kk[e] * s / L;  // ∂U/∂x_j = k (L − L0) ê
     double gx = t * dx, gy = t * dy, gz = t * dz;
     if constexpr (kDamped) {
-      const double q = un[3 * e] * ((x[3 * j] - xn[3 * j]) - (x[3 * i] - xn[3 * i])) +
-                       un[3 * e + 1] * ((x[3 * j + 1] - xn[3 * j + 1]) - (x[3 * i + 1] - xn[3 * i + 1])) +
-                       un[3 * e + 2] * ((x[3 * j + 2] - xn[3 * j + 2]) - (x[3 * i + 2] - xn[3 * i + 2]));
+      const double q =
+          un[3 * e] * ((x[3 * j] - xn[3 * j]) - (x[3 * i] - xn[3 * i])) +
+          un[3 * e + 1] * ((x[3 * j + 1] - xn[3 * j + 1]) - (x[3 * i + 1] - xn[3 * i + 1])) +
+          un[3 * e + 2] * ((x[3 * j + 2] - xn[3 * j + 2]) - (x[3 * i + 2] - xn[3 * i + 2]));
       energy += 0.5 * ch * q * q;
       gx += ch * q * un[3 * e];
       gy += ch * q * un[3 * e + 1];
       gz += ch * q * un[3 * e + 2];
     }
-    g[3 * j] += gx; g[3 * j + 1] += gy; g[3 * j + 2] += gz;
-    g[3 * i] -= gx; g[3 * i + 1] -= gy; g[3 * i + 2] -= gz;
+    g[3 * j] += gx;
+    g[3 * j + 1] += gy;
+    g[3 * j + 2] += gz;
+    g[3 * i] -= gx;
+    g[3 * i + 1] -= gy;
+    g[3 * i + 2] -= gz;
   }
   return energy;
 }
@@ -371,7 +395,8 @@ double ImplicitObjective::edge_gradient(const Vertices& X, Vertices& G, Eigen::I
 /// H_e dp = k (ê·dp) ê + k (1 − L0/L)(dp − (ê·dp) ê) + (c/h)(ê_n·dp) ê_n, added to out, and
 /// with gas the edge's share of −(p − p_amb) ∇²V P.
 template <bool kDamped, bool kGas>
-void ImplicitObjective::edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin, Eigen::Index end) const {
+void ImplicitObjective::edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin,
+                                           Eigen::Index end) const {
   const Edges& E = env_->rest.edges();
   const int* ed = E.data();
   const double* p = P.data();
@@ -384,7 +409,8 @@ void ImplicitObjective::edge_hessian_times(const Vertices& P, Vertices& out, Eig
   double* o = out.data();
   for (Eigen::Index e = begin; e < end; ++e) {
     const int i = ed[2 * e], j = ed[2 * e + 1];
-    const double px = p[3 * j] - p[3 * i], py = p[3 * j + 1] - p[3 * i + 1], pz = p[3 * j + 2] - p[3 * i + 2];
+    const double px = p[3 * j] - p[3 * i], py = p[3 * j + 1] - p[3 * i + 1],
+                 pz = p[3 * j + 2] - p[3 * i + 2];
     const double ux = u[3 * e], uy = u[3 * e + 1], uz = u[3 * e + 2];
     const double a = al[e] * (ux * px + uy * py + uz * pz);
     double hx = a * ux + lat[e] * px, hy = a * uy + lat[e] * py, hz = a * uz + lat[e] * pz;
@@ -406,8 +432,12 @@ void ImplicitObjective::edge_hessian_times(const Vertices& P, Vertices& out, Eig
       hy -= wz * pi[0] - wx * pi[2];
       hz -= wx * pi[1] - wy * pi[0];
     }
-    o[3 * j] += hx; o[3 * j + 1] += hy; o[3 * j + 2] += hz;
-    o[3 * i] += ix; o[3 * i + 1] += iy; o[3 * i + 2] += iz;
+    o[3 * j] += hx;
+    o[3 * j + 1] += hy;
+    o[3 * j + 2] += hz;
+    o[3 * i] += ix;
+    o[3 * i + 1] += iy;
+    o[3 * i + 2] += iz;
   }
 }
 

@@ -21,10 +21,10 @@
 /// A gradient is one pass over the edges, one over the faces and one over the vertices (two more
 /// with air damping or drag); a Hessian product is one pass over the edges (springs, damping and
 /// the gas's geometric stiffness, from what linearize cached) and one over the vertices (mass,
-/// air damping and the gas's rank-one term; the drag's rank-three term adds two). Edges and faces run in two fixed halves,
-/// on two threads when asked. The preconditioner is block Jacobi (3×3 per vertex). (A coarse
-/// correction on the translation was tried for air damping and drag and dropped: once the
-/// step starts from the centre of mass's exact step, it changed no CG count on the default
+/// air damping and the gas's rank-one term; the drag's rank-three term adds two). Edges and faces
+/// run in two fixed halves, on two threads when asked. The preconditioner is block Jacobi (3×3 per
+/// vertex). (A coarse correction on the translation was tried for air damping and drag and dropped:
+/// once the step starts from the centre of mass's exact step, it changed no CG count on the default
 /// scene and three of 86 on a drag-dominated one, for a pass per CG iteration.)
 
 #include <Eigen/Core>
@@ -37,8 +37,8 @@ namespace balloon {
 
 /// The velocity-dependent forces of the step, as dissipation potentials of the new velocity.
 struct ImplicitDissipation {
-  double air = 0;   ///< c_air, 1/s
-  double drag = 0;  ///< k_d = C_d ρ_air A⊥, kg/m (0: no drag)
+  double air = 0;                                  ///< c_air, 1/s
+  double drag = 0;                                 ///< k_d = C_d ρ_air A⊥, kg/m (0: no drag)
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();  ///< m/s
 };
 
@@ -50,13 +50,15 @@ class ImplicitObjective final : public Objective {
   /// `threads` is 1 or 2. `env.weight` spreads the drag.
   void begin_step(const EnvelopeModel& env, const Gas* gas, double p_ambient, const Vertices& x_n,
                   const Vertices& x_tilde, const Eigen::VectorXd& mass, double h, double c_edge,
-                  const double* lengths_n, int threads, const ImplicitDissipation& dissipation = {});
+                  const double* lengths_n, int threads,
+                  const ImplicitDissipation& dissipation = {});
 
   double value(const Vertices& X) override { return gradient(X, scratch_); }
   double gradient(const Vertices& X, Vertices& G) override;
   void linearize(const Vertices& X) override;
   void hessian_times(const Vertices& P, Vertices& out) override;
-  Eigen::VectorXd hessian_diagonal() override;  // not used by Newton: precondition() is block Jacobi
+  Eigen::VectorXd hessian_diagonal()
+      override;  // not used by Newton: precondition() is block Jacobi
   bool has_preconditioner() const override { return true; }
   void precondition(const Vertices& r, Vertices& z) override;
 
@@ -71,9 +73,11 @@ class ImplicitObjective final : public Objective {
   template <bool kDamped>
   double edge_gradient(const Vertices& X, Vertices& G, Eigen::Index begin, Eigen::Index end);
   template <bool kDamped, bool kGas>
-  void edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin, Eigen::Index end) const;
+  void edge_hessian_times(const Vertices& P, Vertices& out, Eigen::Index begin,
+                          Eigen::Index end) const;
   /// Σ_{begin ≤ i < end} w_i (x_i − x_n,i).
-  Eigen::Vector3d weighted_displacement(const Vertices& X, Eigen::Index begin, Eigen::Index end) const;
+  Eigen::Vector3d weighted_displacement(const Vertices& X, Eigen::Index begin,
+                                        Eigen::Index end) const;
   /// u(X) = Σ w_i (x_i − x_n,i) / h − wind.
   Eigen::Vector3d drag_velocity(const Vertices& X) const;
 
@@ -83,17 +87,18 @@ class ImplicitObjective final : public Objective {
   double p_amb_ = 0, c_h_ = 0, gauge_ = 0, dp_dv_ = 0, min_rest_ = 0, h_ = 0;
   const Vertices* xn_ = nullptr;
   const Vertices* xt_ = nullptr;
-  Eigen::VectorXd mh2_, mc_, mass_diag_, lateral_, along_, lengths_, inv_;  // along_ = k − lateral_; inv_: scratch
-  double kd_ = 0;                                      // drag k_d
+  Eigen::VectorXd mh2_, mc_, mass_diag_, lateral_, along_, lengths_,
+      inv_;        // along_ = k − lateral_; inv_: scratch
+  double kd_ = 0;  // drag k_d
   // mh2_ = m/h², mc_ = c_air m/h (empty without air damping), mass_diag_ = their sum
   Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d u_lin_ = Eigen::Vector3d::Zero();   // u at the linearisation
+  Eigen::Vector3d u_lin_ = Eigen::Vector3d::Zero();  // u at the linearisation
   Eigen::Vector3d ref_ = Eigen::Vector3d::Zero();
   Vertices un_, u_, Xl_, grad_lin_, scratch_;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks_, inverse_blocks_;
-  const double* last_x_ = nullptr;  // storage of the last gradient()'s X
-  static constexpr int kHalves = 2;  // edges, faces and vertices in two fixed halves
-  int threads_ = 1;                  // 1 or 2: the halves on one thread or two
+  const double* last_x_ = nullptr;             // storage of the last gradient()'s X
+  static constexpr int kHalves = 2;            // edges, faces and vertices in two fixed halves
+  int threads_ = 1;                            // 1 or 2: the halves on one thread or two
   Vertices part_[kHalves], gv_part_[kHalves];  // per half: springs (or H P), ∇V
   double volume_ = 0;
   bool have_volume_ = false;

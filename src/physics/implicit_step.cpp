@@ -75,10 +75,11 @@ void Simulation::implicit_step(double h) {
   }
   // x_n is X_ itself, which stays as it is until the swap below; its edge lengths are the last
   // check's while X_ has not moved since
-  const bool lengths_current = w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
-  w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure, X_, w.x_tilde,
-                         mass, h, opt_.edge_damping, lengths_current ? lengths_.data() : nullptr, threads_,
-                         dissipation);
+  const bool lengths_current =
+      w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
+  w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure,
+                         X_, w.x_tilde, mass, h, opt_.edge_damping,
+                         lengths_current ? lengths_.data() : nullptr, threads_, dissipation);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
   // The springs' and pressure's share changes slowly: it is refreshed every 16 steps.
@@ -110,9 +111,12 @@ void Simulation::implicit_step(double h) {
       for (int it = 0; it < 30; ++it) {
         const Eigen::Vector3d u = V - envr_.wind;
         const double speed = u.norm();
-        const Eigen::Vector3d R = (m_total / h) * (V - v_hat) + air * m_total * V + 0.5 * dissipation.drag * speed * u;
+        const Eigen::Vector3d R =
+            (m_total / h) * (V - v_hat) + air * m_total * V + 0.5 * dissipation.drag * speed * u;
         Eigen::Matrix3d J = (m_total / h + air * m_total) * Eigen::Matrix3d::Identity();
-        if (speed > 0) J += 0.5 * dissipation.drag * (speed * Eigen::Matrix3d::Identity() + u * u.transpose() / speed);
+        if (speed > 0)
+          J += 0.5 * dissipation.drag *
+               (speed * Eigen::Matrix3d::Identity() + u * u.transpose() / speed);
         const Eigen::Vector3d dV = J.inverse() * R;
         V -= dV;
         if (dV.norm() <= 1e-14 * std::max(V.norm(), 1e-300)) break;
@@ -131,7 +135,10 @@ void Simulation::implicit_step(double h) {
   const NewtonResult r = minimize_newton(w.objective, w.X, no, &w.newton);
   newton_iterations_ += r.iterations;
   cg_iterations_ += r.cg_iterations;
-  if (!r.converged) diverge(h, "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) + " N after " + std::to_string(r.iterations) + " iterations)");
+  if (!r.converged)
+    diverge(h, "the Newton solve of the implicit step did not converge (|grad| " +
+                   num(r.gradient_norm) + " N after " + std::to_string(r.iterations) +
+                   " iterations)");
   // v = (x − x_n) / h, with the sums for the kinetic energy relative to the centroid
   const double* xn = X_.data();
   const double* xs = w.X.data();
@@ -155,11 +162,14 @@ void Simulation::implicit_step(double h) {
   if (w.objective.evaluated_at(X_)) {
     Eigen::VectorXd& L = w.objective.lengths();
     const bool have_before = lengths_.size() == L.size();
-    survey_ = survey_lengths(env_.rest.rest_lengths(), env_.stiffness, L.data(), have_before ? lengths_.data() : nullptr);
+    survey_ = survey_lengths(env_.rest.rest_lengths(), env_.stiffness, L.data(),
+                             have_before ? lengths_.data() : nullptr);
     lengths_.swap(L);
-    w.volume = w.objective.have_volume() ? w.objective.volume() : enclosed_volume(X_, env_.rest.F());
+    w.volume =
+        w.objective.have_volume() ? w.objective.volume() : enclosed_volume(X_, env_.rest.F());
   } else {
-    survey_ = survey_edges(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, lengths_);
+    survey_ =
+        survey_edges(env_.rest.edges(), env_.rest.rest_lengths(), env_.stiffness, X_, lengths_);
     w.volume = enclosed_volume(X_, env_.rest.F());
   }
   w.finite = std::isfinite(mv2);  // v, and so x, are finite

@@ -40,7 +40,7 @@ struct Simulation::ImplicitWorkspace {
   long substeps = 0;     // implicit substeps taken
   long scale_step = -1;  // the substep it was computed at (-1: refresh at the next one)
   bool scale_popped = false;
-  double floor = -1;     // k L0 of the stiffest spring
+  double floor = -1;  // k L0 of the stiffest spring
 };
 
 }  // namespace balloon

@@ -148,25 +148,8 @@ TEST_CASE("Newton reports a gradient that is not finite as not converged", "[phy
 }
 
 namespace {
-struct PotentialObjective final : Objective {
-  Potential& U;
-  explicit PotentialObjective(Potential& u) : U(u) {}
-  double value(const Vertices& X) override { return U.energy(X); }
-  double gradient(const Vertices& X, Vertices& G) override { return U.gradient(X, G); }
-  void linearize(const Vertices& X) override { U.linearize(X); }
-  void hessian_times(const Vertices& P, Vertices& out) override { U.hessian_times(P, out); }
-  Eigen::VectorXd hessian_diagonal() override {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * U.envelope().rest.num_vertices());
-    U.add_hessian_diagonal(d);
-    return d;
-  }
-};
-}  // namespace
-
-TEST_CASE("Newton with rigid motions removed takes steps that neither translate nor turn", "[physics][equilibrium][newton]") {
-  // An icosphere stretched into an ellipsoid and sheared, so no symmetry cancels a rotation,
-  // then inflated: U is flat along the three translations and three rotations. Each step p
-  // must have Σ p_i = 0 and Σ (x_i − c) × p_i = 0 (orthogonal to ω × (x − c) for every ω).
+/// An icosphere stretched into an ellipsoid and sheared: no symmetry cancels a rotation.
+EnvelopeModel sheared_envelope() {
   TriMesh ico = icosphere(2, kR0);
   Vertices V = ico.V();
   for (Eigen::Index i = 0; i < V.rows(); ++i) {
@@ -175,7 +158,16 @@ TEST_CASE("Newton with rigid motions removed takes steps that neither translate 
   }
   Material m;
   m.k = kK;
-  const EnvelopeModel env = make_envelope(TriMesh(V, ico.F()), 0.003, m);
+  return make_envelope(TriMesh(V, ico.F()), 0.003, m);
+}
+}  // namespace
+
+TEST_CASE("Newton with rigid motions removed takes steps that neither translate nor turn", "[physics][equilibrium][newton]") {
+  // An icosphere stretched into an ellipsoid and sheared, so no symmetry cancels a rotation,
+  // then inflated: U is flat along the three translations and three rotations. Each step p
+  // must have Σ p_i = 0 and Σ (x_i − c) × p_i = 0 (orthogonal to ω × (x − c) for every ω).
+  const EnvelopeModel env = sheared_envelope();
+  const Vertices& V = env.rest.V();
   const Gas gas = filled(env, 2.0);
   Potential U(env, &gas, kAmbient);
   PotentialObjective f(U);
@@ -206,15 +198,8 @@ TEST_CASE("Newton with rigid motions removed takes steps that neither translate 
 }
 
 TEST_CASE("The static solver converges on an asymmetric envelope with its centroid in place", "[physics][equilibrium]") {
-  TriMesh ico = icosphere(2, kR0);
-  Vertices V = ico.V();
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    V(i, 0) = 1.6 * V(i, 0) + 0.4 * V(i, 1);
-    V(i, 2) = 0.7 * V(i, 2) + 0.2 * V(i, 0);
-  }
-  Material m;
-  m.k = kK;
-  const EnvelopeModel env = make_envelope(TriMesh(V, ico.F()), 0.003, m);
+  const EnvelopeModel env = sheared_envelope();
+  const Vertices& V = env.rest.V();
   const EquilibriumResult r = solve_equilibrium(env, filled(env, 2.0), kAmbient);
   REQUIRE(r.converged);
   CHECK(r.gradient_norm <= 1e-9 * r.force_scale);

@@ -53,7 +53,8 @@ StepSetup moving_state(double air, double drag, unsigned seed) {
 }
 
 void begin(ImplicitObjective& f, const StepSetup& s) {
-  f.begin_step(s.env, &s.gas, s.p_amb, s.xn, s.xt, s.mass, s.h, s.c_edge, nullptr, 1, s.dissipation);
+  f.begin_step(s.env, &s.gas, s.p_amb, s.xn, s.xt, s.mass, s.h, s.c_edge, nullptr, 1,
+               s.dissipation);
 }
 
 Vertices random_direction(Eigen::Index n, unsigned seed) {
@@ -64,11 +65,14 @@ Vertices random_direction(Eigen::Index n, unsigned seed) {
   return D;
 }
 
-double dot(const Vertices& A, const Vertices& B) { return (A.array() * B.array()).sum(); }
+double dot(const Vertices& A, const Vertices& B) {
+  return (A.array() * B.array()).sum();
+}
 
 }  // namespace
 
-TEST_CASE("Implicit objective: gradient and Hessian products agree with central differences", "[physics][implicit]") {
+TEST_CASE("Implicit objective: gradient and Hessian products agree with central differences",
+          "[physics][implicit]") {
   // air damping 3/s, drag k_d = C_d rho A = 0.47 * 1.2 * 0.1 kg/m
   const StepSetup s = moving_state(3.0, 0.47 * 1.2 * 0.1, 7);
   ImplicitObjective f;
@@ -108,7 +112,9 @@ TEST_CASE("Implicit objective: gradient and Hessian products agree with central 
   CHECK(((Gp - Gm) / 2e-6 - HT).norm() < 1e-5 * HT.norm());
 }
 
-TEST_CASE("Implicit objective: its minimiser satisfies backward Euler with the forces at the new state", "[physics][implicit]") {
+TEST_CASE(
+    "Implicit objective: its minimiser satisfies backward Euler with the forces at the new state",
+    "[physics][implicit]") {
   const StepSetup s = moving_state(3.0, 0.47 * 1.2 * 0.1, 8);
   ImplicitObjective f;
   begin(f, s);
@@ -120,8 +126,8 @@ TEST_CASE("Implicit objective: its minimiser satisfies backward Euler with the f
   no.max_iterations = 100;
   const NewtonResult r = minimize_newton(f, X, no);
   REQUIRE(r.converged);
-  // Backward Euler: M (v − v_n) / h = f_springs+gas(x) + f_edge_damping + f_air(v) + f_drag(v) + M g,
-  // v = (x − x_n)/h, with each force written out here: the potential's own gradient (a separate
+  // Backward Euler: M (v − v_n) / h = f_springs+gas(x) + f_edge_damping + f_air(v) + f_drag(v) + M
+  // g, v = (x − x_n)/h, with each force written out here: the potential's own gradient (a separate
   // code path, potential.cpp), damping along the x_n edge directions, −c_air m v, and
   // −½ k_d |u| u spread by mass, u = Σ w v − wind.
   const Eigen::Index n = X.rows();
@@ -143,16 +149,21 @@ TEST_CASE("Implicit objective: its minimiser satisfies backward Euler with the f
   double worst = 0, scale = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
     Eigen::RowVector3d fi = force.row(i) - s.dissipation.air * s.mass(i) * V.row(i) +
-                            s.env.weight(i) * drag.transpose() + s.mass(i) * Eigen::RowVector3d(0, 0, -9.80665);
+                            s.env.weight(i) * drag.transpose() +
+                            s.mass(i) * Eigen::RowVector3d(0, 0, -9.80665);
     const Eigen::RowVector3d inertia = s.mass(i) * (V.row(i) - s.vn.row(i)) / s.h;
     worst = std::max(worst, (inertia - fi).norm());
     scale = std::max(scale, inertia.norm());
   }
-  INFO("largest residual of backward Euler " << worst << " N against inertia forces up to " << scale << " N");
+  INFO("largest residual of backward Euler " << worst << " N against inertia forces up to " << scale
+                                             << " N");
   CHECK(worst < 1e-8 * scale);
 }
 
-TEST_CASE("Implicit objective: its preconditioner is symmetric positive definite, with and without dissipation", "[physics][implicit]") {
+TEST_CASE(
+    "Implicit objective: its preconditioner is symmetric positive definite, with and without "
+    "dissipation",
+    "[physics][implicit]") {
   // CG needs a symmetric positive definite preconditioner: block Jacobi, plus (with air damping
   // or drag) the additive coarse correction on the translation.
   for (const double drag : {0.0, 0.47 * 1.2 * 0.1}) {

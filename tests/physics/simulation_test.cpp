@@ -223,18 +223,24 @@ double largest_stretch(const EnvelopeModel& env, const Vertices& X, int* edge = 
   }
   return best;
 }
-}  // namespace
 
-TEST_CASE("An inflow run pops at the most stretched edge, the first step past pop_stretch", "[physics][dynamics][pop]") {
-  const EnvelopeModel env = balloon_model(2, 350);
-  Gas gas = fill(env, 1.0);
+/// Implicit Euler at dt 2 ms, filled at 2 mol/s until some edge passes L/L0 = 1.8.
+SimulationOptions inflow_until_pop(double air_damping) {
   SimulationOptions o;
   o.integrator = Integrator::ImplicitEuler;
   o.dt = 2e-3;
   o.edge_damping = 0.05;
+  o.air_damping = air_damping;
   o.inflow = 2.0;  // mol/s
   o.pop_stretch = 1.8;
-  Simulation sim(env, gas, isolated(), o);
+  return o;
+}
+}  // namespace
+
+TEST_CASE("An inflow run pops at the most stretched edge, the first step past pop_stretch", "[physics][dynamics][pop]") {
+  const EnvelopeModel env = balloon_model(2, 350);
+  const SimulationOptions o = inflow_until_pop(0.0);
+  Simulation sim(env, fill(env, 1.0), isolated(), o);
   int steps = 0;
   double stretch_before = 0;  // the largest stretch after the step before the pop
   while (!sim.popped() && steps < 5000) {
@@ -270,15 +276,7 @@ TEST_CASE("After a pop the gas pushes no more: a damped envelope relaxes to its 
   // lengths, stretched nowhere, and encloses at most its rest volume (it may crumple: a spring
   // net without gas has slack shapes too); had the gas kept pushing, it would stay inflated.
   const EnvelopeModel env = balloon_model(2, 350);
-  Gas gas = fill(env, 1.0);
-  SimulationOptions o;
-  o.integrator = Integrator::ImplicitEuler;
-  o.dt = 2e-3;
-  o.edge_damping = 0.05;
-  o.air_damping = 20.0;
-  o.inflow = 2.0;
-  o.pop_stretch = 1.8;
-  Simulation sim(env, gas, isolated(), o);
+  Simulation sim(env, fill(env, 1.0), isolated(), inflow_until_pop(20.0));
   for (int s = 0; s < 5000 && !sim.popped(); ++s) sim.step();
   REQUIRE(sim.popped());
   const double V_pop = enclosed_volume(sim.positions(), env.rest.F());

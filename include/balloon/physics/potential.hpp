@@ -8,6 +8,7 @@
 
 #include "balloon/physics/envelope.hpp"
 #include "balloon/physics/gas.hpp"
+#include "balloon/physics/newton.hpp"
 
 namespace balloon {
 
@@ -47,6 +48,25 @@ class Potential {
   Vertices X_;            // linearization point
   Vertices grad_volume_;  // ∇V at X_
   double volume_ = 0, pressure_ = 0, dp_dv_ = 0;
+};
+
+/// U as the function Newton minimises (newton.hpp): the static solver's objective. Holds a
+/// reference to `U`, which must outlive it.
+class PotentialObjective final : public Objective {
+ public:
+  explicit PotentialObjective(Potential& u) : U_(u) {}
+  double value(const Vertices& X) override { return U_.energy(X); }
+  double gradient(const Vertices& X, Vertices& G) override { return U_.gradient(X, G); }
+  void linearize(const Vertices& X) override { U_.linearize(X); }
+  void hessian_times(const Vertices& P, Vertices& out) override { U_.hessian_times(P, out); }
+  Eigen::VectorXd hessian_diagonal() override {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(3 * U_.envelope().rest.num_vertices());
+    U_.add_hessian_diagonal(d);
+    return d;
+  }
+
+ private:
+  Potential& U_;
 };
 
 }  // namespace balloon
