@@ -1,0 +1,78 @@
+#pragma once
+/// \file membrane.hpp
+/// Hyperelastic membranes: the constant-strain triangle element kernel (issue 13's "one place
+/// for a material"). Each rest triangle's deformation gradient F (3 by 2, in the triangle's own
+/// rest frame) gives the in-plane right Cauchy–Green tensor C = FᵀF; the membrane is
+/// incompressible and in plane stress, λ3² = 1 / det C, so
+///   I1 = tr C + 1 / det C,   I2 = det C + tr C / det C,
+/// and the element's energy is H0 A0 W(I1, I2) with H0 the rest thickness and A0 the rest area.
+/// The kernel returns the energy, its gradient in the three corners and its Hessian, the latter
+/// with the negative eigenvalues of its 6 by 6 block in F clamped to zero (a positive
+/// semi-definite block for Newton; a compressed, wrinkling membrane then has no stiffness
+/// against compression instead of a negative one).
+///
+/// Not yet used by the simulation: the static solver, the implicit objective and the explicit
+/// passes still run the spring net.
+
+#include <Eigen/Core>
+
+namespace balloon {
+
+enum class MembraneLaw {
+  NeoHookean,    ///< W = μ/2 (I1 − 3)
+  MooneyRivlin,  ///< W = c1 (I1 − 3) + c2 (I2 − 3)
+  Gent,  ///< W = −(μ Jm / 2) ln(1 − (I1 − 3) / Jm): stiffens without bound as I1 − 3 → Jm
+};
+
+struct MembraneMaterial {
+  MembraneLaw law = MembraneLaw::NeoHookean;
+  double shear_modulus = 3.0e5;  ///< μ, Pa (neo-Hookean, Gent)
+  double c1 = 1.5e5, c2 = 0.0;   ///< Pa (Mooney–Rivlin; μ = 2 (c1 + c2) at small strain)
+  double jm = 30.0;              ///< Gent's limit on I1 − 3
+  double thickness = 2.0e-4;     ///< H0, m
+};
+
+/// W and its first and second derivatives in (I1, I2), J/m³.
+struct StrainEnergy {
+  double W = 0, W1 = 0, W2 = 0, W11 = 0, W12 = 0, W22 = 0;
+};
+
+/// W(I1, I2) of the material. Throws InvalidInput for non-physical parameters (μ ≤ 0, Jm ≤ 0,
+/// c1 + c2 ≤ 0, c1 < 0 or c2 < 0, thickness ≤ 0) and for a Gent stretch at or past its limit
+/// (I1 − 3 ≥ Jm).
+StrainEnergy strain_energy(const MembraneMaterial& material, double I1, double I2);
+
+/// What a triangle keeps from its rest shape: B = Dm⁻¹ (2 by 2; Dm holds the rest edges
+/// x1 − x0, x2 − x0 in an orthonormal basis of the rest plane) and the rest area.
+struct MembraneRest {
+  Eigen::Matrix2d B = Eigen::Matrix2d::Identity();
+  double area = 0;
+};
+
+/// The rest data of the triangle (x0, x1, x2). Throws InvalidInput for a degenerate triangle.
+MembraneRest membrane_rest(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1,
+                           const Eigen::Vector3d& x2);
+
+/// Corner positions of one triangle: columns x0, x1, x2.
+using TriangleCorners = Eigen::Matrix3d;
+/// Gradient in the corners, (x0, x1, x2) stacked: 9.
+using TriangleGradient = Eigen::Matrix<double, 9, 1>;
+/// Hessian in the corners, 9 by 9, same order.
+using TriangleHessian = Eigen::Matrix<double, 9, 9>;
+
+/// Energy H0 A0 W of the triangle at `x` (J); when given, its gradient and its Hessian (the
+/// projected, positive semi-definite one when `project`, else the exact one). Throws
+/// InvalidInput when the triangle is degenerate now (det C ≤ 0) or past the Gent limit.
+double membrane_element(const MembraneMaterial& material, const MembraneRest& rest,
+                        const TriangleCorners& x, TriangleGradient* gradient = nullptr,
+                        TriangleHessian* hessian = nullptr, bool project = true);
+
+/// The principal in-plane stretches λ1 ≥ λ2 of the triangle at `x` (square roots of C's
+/// eigenvalues): what popping watches for membranes.
+Eigen::Vector2d principal_stretches(const MembraneRest& rest, const TriangleCorners& x);
+
+/// The equibiaxial law of a thin sphere of rest radius R0 stretched by λ, from the material's
+/// W alone: Δp = H0 W'(λ) / (R0 λ²) with W(λ) = W(I1 = 2λ² + λ⁻⁴, I2 = λ⁴ + 2λ⁻²), Pa.
+double sphere_gauge(const MembraneMaterial& material, double rest_radius, double stretch);
+
+}  // namespace balloon

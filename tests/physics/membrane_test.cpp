@@ -1,0 +1,266 @@
+// The constant-strain membrane element (include/balloon/physics/membrane.hpp) against the
+// equibiaxial laws written out here, central differences, and SPEC.md's thin-sphere facts.
+#include "balloon/physics/membrane.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/geometry/measures.hpp"
+
+using namespace balloon;
+
+namespace {
+
+MembraneMaterial material(MembraneLaw law) {
+  MembraneMaterial m;
+  m.law = law;
+  m.shear_modulus = 4.0e5;
+  m.c1 = 1.8e5;
+  m.c2 = 0.018e6;
+  m.jm = 12.0;
+  m.thickness = 2.5e-4;
+  return m;
+}
+
+const MembraneLaw kLaws[] = {MembraneLaw::NeoHookean, MembraneLaw::MooneyRivlin, MembraneLaw::Gent};
+
+/// W of an equibiaxial stretch λ, written out from each law: I1 = 2λ² + λ⁻⁴, I2 = λ⁴ + 2λ⁻².
+double equibiaxial_w(const MembraneMaterial& m, double l) {
+  const double I1 = 2 * l * l + std::pow(l, -4), I2 = std::pow(l, 4) + 2 * std::pow(l, -2);
+  switch (m.law) {
+    case MembraneLaw::NeoHookean:
+      return m.shear_modulus / 2 * (I1 - 3);
+    case MembraneLaw::MooneyRivlin:
+      return m.c1 * (I1 - 3) + m.c2 * (I2 - 3);
+    case MembraneLaw::Gent:
+      return -m.shear_modulus * m.jm / 2 * std::log(1 - (I1 - 3) / m.jm);
+  }
+  return 0;
+}
+
+/// A scalene rest triangle, tilted in space.
+TriangleCorners rest_triangle() {
+  TriangleCorners X;
+  X.col(0) = Eigen::Vector3d(0.01, -0.02, 0.03);
+  X.col(1) = Eigen::Vector3d(0.05, 0.01, 0.02);
+  X.col(2) = Eigen::Vector3d(0.02, 0.04, 0.05);
+  return X;
+}
+
+MembraneRest rest_of(const TriangleCorners& X) {
+  return membrane_rest(X.col(0), X.col(1), X.col(2));
+}
+
+/// X mapped by x → R (s X) + shift: a rigid motion of a uniform scaling.
+TriangleCorners moved(const TriangleCorners& X, double s) {
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+  TriangleCorners x;
+  for (int v = 0; v < 3; ++v) x.col(v) = R * (s * X.col(v)) + Eigen::Vector3d(0.3, -0.1, 2.0);
+  return x;
+}
+
+TriangleCorners jiggled(const TriangleCorners& x, double amount, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amount, amount);
+  TriangleCorners y = x;
+  for (int i = 0; i < 9; ++i) y.data()[i] += u(rng);
+  return y;
+}
+
+}  // namespace
+
+TEST_CASE("Membrane element: an equibiaxial stretch stores H0 A0 W(lambda) of each law",
+          "[physics][membrane]") {
+  const TriangleCorners X = rest_triangle();
+  const MembraneRest rest = rest_of(X);
+  const double A0 = 0.5 * (X.col(1) - X.col(0)).cross(X.col(2) - X.col(0)).norm();
+  CHECK(rest.area == Approx(A0).epsilon(1e-14));
+  for (MembraneLaw law : kLaws) {
+    const MembraneMaterial m = material(law);
+    CHECK(membrane_element(m, rest, moved(X, 1.0)) ==
+          Approx(0.0).margin(1e-14 * m.shear_modulus * A0 * m.thickness));
+    for (double l : {0.8, 1.0, 1.2, 1.5, 2.0}) {
+      const double e = membrane_element(m, rest, moved(X, l));
+      INFO("law " << static_cast<int>(law) << " lambda " << l);
+      CHECK(e == Approx(m.thickness * A0 * equibiaxial_w(m, l)).epsilon(1e-12));
+    }
+  }
+}
+
+TEST_CASE("Membrane element: principal stretches of an in-plane stretch", "[physics][membrane]") {
+  // stretch the rest plane by 1.7 along the first edge and 1.2 across it
+  const TriangleCorners X = rest_triangle();
+  const Eigen::Vector3d e1 = (X.col(1) - X.col(0)).normalized();
+  const Eigen::Vector3d n = (X.col(1) - X.col(0)).cross(X.col(2) - X.col(0)).normalized();
+  const Eigen::Vector3d e2 = n.cross(e1);
+  TriangleCorners x;
+  for (int v = 0; v < 3; ++v) {
+    const Eigen::Vector3d r = X.col(v) - X.col(0);
+    x.col(v) = X.col(0) + 1.7 * r.dot(e1) * e1 + 1.2 * r.dot(e2) * e2;
+  }
+  const Eigen::Vector2d s = principal_stretches(rest_of(X), x);
+  CHECK(s(0) == Approx(1.7).epsilon(1e-12));
+  CHECK(s(1) == Approx(1.2).epsilon(1e-12));
+}
+
+TEST_CASE("Membrane element: gradient and exact Hessian agree with central differences",
+          "[physics][membrane]") {
+  const TriangleCorners X = rest_triangle();
+  const MembraneRest rest = rest_of(X);
+  for (MembraneLaw law : kLaws) {
+    const MembraneMaterial m = material(law);
+    for (double l : {0.9, 1.4}) {  // compressed and stretched, away from any symmetry
+      const TriangleCorners x = jiggled(moved(X, l), 0.004, 3);
+      TriangleGradient g;
+      TriangleHessian H;
+      membrane_element(m, rest, x, &g, &H, /*project=*/false);
+      const double eps = 1e-7;
+      TriangleGradient fd;
+      TriangleHessian fdH;
+      for (int i = 0; i < 9; ++i) {
+        TriangleCorners xp = x, xm = x;
+        xp.data()[i] += eps;
+        xm.data()[i] -= eps;
+        fd(i) = (membrane_element(m, rest, xp) - membrane_element(m, rest, xm)) / (2 * eps);
+        TriangleGradient gp, gm;
+        membrane_element(m, rest, xp, &gp);
+        membrane_element(m, rest, xm, &gm);
+        fdH.col(i) = (gp - gm) / (2 * eps);
+      }
+      INFO("law " << static_cast<int>(law) << " lambda " << l << ": gradient error "
+                  << (fd - g).norm() / g.norm() << ", Hessian error "
+                  << (fdH - H).norm() / H.norm());
+      CHECK((fd - g).norm() < 1e-6 * g.norm());
+      CHECK((fdH - H).norm() < 1e-6 * H.norm());
+      CHECK((H - H.transpose()).norm() < 1e-12 * H.norm());
+      // the gradient of a rigid-motion-invariant energy has no net force
+      CHECK((g.segment<3>(0) + g.segment<3>(3) + g.segment<3>(6)).norm() < 1e-12 * g.norm());
+    }
+  }
+}
+
+TEST_CASE(
+    "Membrane element: the projected Hessian is positive semi-definite, and exact where the exact "
+    "one is",
+    "[physics][membrane]") {
+  const TriangleCorners X = rest_triangle();
+  const MembraneRest rest = rest_of(X);
+  for (MembraneLaw law : kLaws) {
+    const MembraneMaterial m = material(law);
+    // compressed (a wrinkling membrane: the exact Hessian has negative eigenvalues)
+    TriangleHessian exact, projected;
+    const TriangleCorners slack = jiggled(moved(X, 0.85), 0.003, 5);
+    membrane_element(m, rest, slack, nullptr, &exact, false);
+    membrane_element(m, rest, slack, nullptr, &projected, true);
+    const Eigen::SelfAdjointEigenSolver<TriangleHessian> ee(exact), ep(projected);
+    INFO("law " << static_cast<int>(law) << ": exact eigenvalues " << ee.eigenvalues().transpose());
+    CHECK(ee.eigenvalues().minCoeff() < -1e-6 * ee.eigenvalues().maxCoeff());
+    CHECK(ep.eigenvalues().minCoeff() > -1e-12 * ep.eigenvalues().maxCoeff());
+    // stretched equibiaxially: the exact Hessian is already positive semi-definite
+    const TriangleCorners taut = moved(X, 1.3);
+    membrane_element(m, rest, taut, nullptr, &exact, false);
+    membrane_element(m, rest, taut, nullptr, &projected, true);
+    CHECK(Eigen::SelfAdjointEigenSolver<TriangleHessian>(exact).eigenvalues().minCoeff() >
+          -1e-10 * exact.norm());
+    CHECK((projected - exact).norm() < 1e-9 * exact.norm());
+  }
+}
+
+TEST_CASE(
+    "Thin-sphere law: neo-Hookean peak at 7^(1/6) with 1.23946 mu H0 / R0, Mooney-Rivlin peak and "
+    "dip",
+    "[physics][membrane]") {
+  // SPEC.md: Δp = (2 μ H0 / R0)(λ⁻¹ − λ⁻⁷), peak at λ = 7^(1/6) = 1.38309, Δp_max = 1.23946 μ
+  // H0/R0; Mooney–Rivlin with c2/c1 = 0.1: (4 c1 H0 / R0)(λ⁻¹ − λ⁻⁷)(1 + (c2/c1) λ²), peak 1.4761,
+  // dip 3.1426.
+  const double R0 = 0.15;
+  MembraneMaterial nh = material(MembraneLaw::NeoHookean);
+  for (double l : {1.05, 1.38309, 2.0, 4.0})
+    CHECK(sphere_gauge(nh, R0, l) ==
+          Approx(2 * nh.shear_modulus * nh.thickness / R0 * (1 / l - std::pow(l, -7)))
+              .epsilon(1e-12));
+  CHECK(sphere_gauge(nh, R0, std::pow(7.0, 1.0 / 6.0)) ==
+        Approx(1.23946 * nh.shear_modulus * nh.thickness / R0).epsilon(1e-5));
+  MembraneMaterial mr = material(MembraneLaw::MooneyRivlin);
+  mr.c2 = 0.1 * mr.c1;
+  for (double l : {1.1, 2.0, 3.5})
+    CHECK(sphere_gauge(mr, R0, l) ==
+          Approx(4 * mr.c1 * mr.thickness / R0 * (1 / l - std::pow(l, -7)) * (1 + 0.1 * l * l))
+              .epsilon(1e-12));
+  // the peak and the dip by a fine scan of the law
+  double peak = 0, dip = 0, best = 0, low = 1e300;
+  for (double l = 1.0; l < 5.0; l += 1e-5) {
+    const double p = sphere_gauge(mr, R0, l);
+    if (l < 2.5 && p > best) best = p, peak = l;
+    if (l > 2.0 && p < low) low = p, dip = l;
+  }
+  CHECK(peak == Approx(1.4761).margin(2e-4));
+  CHECK(dip == Approx(3.1426).margin(2e-4));
+  // Gent: the neo-Hookean curve divided by 1 − (2λ² + λ⁻⁴ − 3) / Jm
+  const MembraneMaterial gent = material(MembraneLaw::Gent);
+  for (double l : {1.2, 2.0, 2.4})
+    CHECK(sphere_gauge(gent, R0, l) ==
+          Approx(2 * gent.shear_modulus * gent.thickness / R0 * (1 / l - std::pow(l, -7)) /
+                 (1 - (2 * l * l + std::pow(l, -4) - 3) / gent.jm))
+              .epsilon(1e-12));
+}
+
+TEST_CASE(
+    "Membrane on an icosphere: the elements' virtual work under inflation gives the thin-sphere "
+    "law",
+    "[physics][membrane]") {
+  // Scaling the rest icosphere by λ stretches every triangle equibiaxially, so the elements'
+  // gradient along the scaling, over dV/ds, is the pressure that holds them: the thin-sphere
+  // law up to the mesh's area-to-volume ratio (A/3V against 1/R0: 2.4e-4 at level 5).
+  const double R0 = 0.15;
+  const TriMesh mesh = icosphere(5, R0);
+  const Faces& F = mesh.F();
+  const MembraneMaterial nh = material(MembraneLaw::NeoHookean);
+  std::vector<MembraneRest> rest;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    rest.push_back(
+        membrane_rest(mesh.V().row(F(f, 0)), mesh.V().row(F(f, 1)), mesh.V().row(F(f, 2))));
+  for (double l : {1.1, 1.38309, 2.0, 3.0}) {  // both sides of the peak
+    const Vertices X = l * mesh.V();
+    double dE = 0;  // Σ ∂E/∂x · x (the derivative along x → (1 + ε) x)
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      TriangleCorners x;
+      for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
+      TriangleGradient g;
+      membrane_element(nh, rest[f], x, &g);
+      for (int v = 0; v < 3; ++v) dE += g.segment<3>(3 * v).dot(x.col(v));
+    }
+    const double dV = 3.0 * enclosed_volume(X, F);
+    const double law = 2 * nh.shear_modulus * nh.thickness / R0 * (1 / l - std::pow(l, -7));
+    INFO("lambda " << l << ": elements " << dE / dV << " Pa, law " << law << " Pa");
+    CHECK(dE / dV == Approx(law).epsilon(5e-4));
+  }
+}
+
+TEST_CASE("Membrane materials refuse non-physical parameters and the Gent limit",
+          "[physics][membrane]") {
+  MembraneMaterial m = material(MembraneLaw::NeoHookean);
+  m.shear_modulus = 0;
+  CHECK_THROWS_WITH(strain_energy(m, 3.0, 3.0), Catch::Contains("shear_modulus"));
+  m = material(MembraneLaw::Gent);
+  m.jm = -1;
+  CHECK_THROWS_WITH(strain_energy(m, 3.0, 3.0), Catch::Contains("jm"));
+  m = material(MembraneLaw::MooneyRivlin);
+  m.c1 = 0;
+  m.c2 = 0;
+  CHECK_THROWS_WITH(strain_energy(m, 3.0, 3.0), Catch::Contains("c1 + c2"));
+  m = material(MembraneLaw::Gent);
+  CHECK_THROWS_WITH(strain_energy(m, 3.0 + m.jm, 3.0), Catch::Contains("Gent's limit"));
+  m.thickness = 0;
+  CHECK_THROWS_WITH(strain_energy(m, 3.0, 3.0), Catch::Contains("thickness"));
+  CHECK_THROWS_AS(membrane_rest(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
+                                2 * Eigen::Vector3d::UnitX()),
+                  InvalidInput);
+}
