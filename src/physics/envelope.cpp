@@ -51,4 +51,18 @@ EnvelopeModel make_envelope(TriMesh rest, double envelope_mass, const Material& 
   return m;
 }
 
+EnvelopeModel make_membrane_envelope(TriMesh rest, double envelope_mass, const MembraneMaterial& membrane) {
+  strain_energy(membrane, 3.0, 3.0);  // refuses a non-physical material
+  Material springs;                   // masses and rest measures as for springs
+  EnvelopeModel m = make_envelope(std::move(rest), envelope_mass, springs);
+  m.stiffness.setZero();
+  m.membrane = membrane;
+  const Vertices& X = m.rest.V();
+  const Faces& F = m.rest.F();
+  m.membrane_rest.reserve(F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    m.membrane_rest.push_back(membrane_rest(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))));
+  return m;
+}
+
 }  // namespace balloon

@@ -25,7 +25,21 @@ double scaling_slope(const Potential& U, const Vertices& X0, const Eigen::RowVec
 // 1.01^603 = 404: the bracket looks from 1/400 to 400 times the rest size.
 constexpr int kBracketSteps = 603;
 
+/// The largest sum of elastic force magnitudes on one vertex: over its springs, or over its
+/// membrane triangles' corner forces.
 double spring_force_scale(const EnvelopeModel& env, const Vertices& X) {
+  if (env.membrane) {
+    const Faces& F = env.rest.F();
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(X.rows());
+    TriangleGradient g;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      TriangleCorners x;
+      for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
+      membrane_element(*env.membrane, env.membrane_rest[f], x, &g);
+      for (int v = 0; v < 3; ++v) sum(F(f, v)) += g.segment<3>(3 * v).norm();
+    }
+    return sum.maxCoeff();
+  }
   return spring_force_sums(env.rest.edges(), env.rest.rest_lengths(), env.stiffness, X).maxCoeff();
 }
 

@@ -4,13 +4,36 @@
 #include "balloon/physics/forces.hpp"
 
 namespace balloon {
+namespace {
+
+TriangleCorners corners(const Vertices& X, const Faces& F, Eigen::Index f) {
+  TriangleCorners x;
+  for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
+  return x;
+}
+
+/// Σ_f H0 A0 W, its gradient added to G when not null.
+double membrane_energy(const EnvelopeModel& env, const Vertices& X, Vertices* G) {
+  const Faces& F = env.rest.F();
+  double U = 0;
+  TriangleGradient g;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    U += membrane_element(*env.membrane, env.membrane_rest[f], corners(X, F, f), G ? &g : nullptr);
+    if (G)
+      for (int v = 0; v < 3; ++v) G->row(F(f, v)) += g.segment<3>(3 * v).transpose();
+  }
+  return U;
+}
+
+}  // namespace
 
 Potential::Potential(const EnvelopeModel& envelope, const Gas* gas, double ambient_pressure)
     : env_(envelope), gas_(gas), p_ambient_(ambient_pressure) {}
 
 double Potential::energy(const Vertices& X) const {
   const TriMesh& m = env_.rest;
-  double U = spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, nullptr);
+  double U = env_.membrane ? membrane_energy(env_, X, nullptr)
+                           : spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, nullptr);
   if (gas_) {
     const double V = enclosed_volume(X, m.F());
     U += gas_->energy(V) + p_ambient_ * V;
@@ -21,7 +44,8 @@ double Potential::energy(const Vertices& X) const {
 double Potential::gradient(const Vertices& X, Vertices& G) const {
   const TriMesh& m = env_.rest;
   G.setZero(X.rows(), 3);
-  double U = spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, &G);
+  double U = env_.membrane ? membrane_energy(env_, X, &G)
+                           : spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, &G);
   if (gas_) {
     const double V = enclosed_volume(X, m.F());
     U += gas_->energy(V) + p_ambient_ * V;
@@ -34,6 +58,13 @@ double Potential::gradient(const Vertices& X, Vertices& G) const {
 
 void Potential::linearize(const Vertices& X) {
   X_ = X;
+  if (env_.membrane) {
+    const Faces& F = env_.rest.F();
+    membrane_hessians_.resize(F.rows());
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      membrane_element(*env_.membrane, env_.membrane_rest[f], corners(X, F, f), nullptr,
+                       &membrane_hessians_[f]);
+  }
   if (gas_) {
     volume_ = enclosed_volume(X, env_.rest.F());
     pressure_ = gas_->pressure(volume_);
@@ -45,7 +76,17 @@ void Potential::linearize(const Vertices& X) {
 void Potential::hessian_times(const Vertices& P, Vertices& out, bool psd) const {
   const TriMesh& m = env_.rest;
   out.setZero(P.rows(), 3);
-  spring_hessian_times(m.edges(), m.rest_lengths(), env_.stiffness, X_, P, psd, out);
+  if (env_.membrane) {
+    const Faces& F = m.F();
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      TriangleGradient p;
+      for (int v = 0; v < 3; ++v) p.segment<3>(3 * v) = P.row(F(f, v)).transpose();
+      const TriangleGradient hp = membrane_hessians_[f] * p;
+      for (int v = 0; v < 3; ++v) out.row(F(f, v)) += hp.segment<3>(3 * v).transpose();
+    }
+  } else {
+    spring_hessian_times(m.edges(), m.rest_lengths(), env_.stiffness, X_, P, psd, out);
+  }
   if (gas_) {
     // ∇U_gas+amb = −(p − p_amb) ∇V  ⇒  H = −(dp/dV) ∇V ∇Vᵀ − (p − p_amb) ∇²V.
     const double gv_p = (grad_volume_.array() * P.array()).sum();
@@ -58,7 +99,15 @@ void Potential::add_hessian_diagonal(Eigen::VectorXd& diag) const {
   const TriMesh& m = env_.rest;
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> blocks =
       Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>::Zero(X_.rows(), 9);
-  spring_hessian_diagonal(m.edges(), m.rest_lengths(), env_.stiffness, X_, true, blocks);
+  if (env_.membrane) {
+    const Faces& F = m.F();
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int v = 0; v < 3; ++v)
+        for (int k = 0; k < 3; ++k)
+          blocks(F(f, v), 4 * k) += membrane_hessians_[f](3 * v + k, 3 * v + k);
+  } else {
+    spring_hessian_diagonal(m.edges(), m.rest_lengths(), env_.stiffness, X_, true, blocks);
+  }
   for (Eigen::Index i = 0; i < X_.rows(); ++i)
     for (int k = 0; k < 3; ++k) {
       diag(3 * i + k) += blocks(i, 4 * k);

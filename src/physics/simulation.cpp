@@ -34,6 +34,9 @@ Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
   if (opt_.inflow > 0 && gas_.law == Gas::Law::Adiabatic)
     throw InvalidInput("an inflow needs an isothermal gas (the adiabatic law holds for a fixed amount)");
   if (!(gas_.moles > 0)) throw InvalidInput("the envelope holds no gas (moles must be positive)");
+  if (env_.membrane)
+    throw InvalidInput("membrane materials run in the static solver only so far (issue 13); the dynamic "
+                       "integrators need the spring envelope");
   if (opt_.threads < 0) throw InvalidInput("threads must be 0 (automatic) or a positive count, got " + std::to_string(opt_.threads));
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads_ = opt_.threads > 0 ? opt_.threads : (env_.rest.num_edges() >= 20000 ? hardware : 1);

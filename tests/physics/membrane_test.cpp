@@ -12,6 +12,10 @@
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
+#include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/simulation.hpp"
+#include "balloon/physics/equilibrium.hpp"
+#include "balloon/physics/gas.hpp"
 
 using namespace balloon;
 
@@ -263,4 +267,52 @@ TEST_CASE("Membrane materials refuse non-physical parameters and the Gent limit"
   CHECK_THROWS_AS(membrane_rest(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(),
                                 2 * Eigen::Vector3d::UnitX()),
                   InvalidInput);
+}
+
+TEST_CASE(
+    "Static solver on a neo-Hookean icosphere follows the thin-sphere law on both sides of its "
+    "peak",
+    "[physics][membrane][equilibrium]") {
+  // Filled at fixed moles for a target stretch, the static solver's equilibrium (its volume
+  // gives λ = (V / V_rest)^(1/3)) must hold the gauge pressure of the law written out here,
+  // (2 μ H0 / R0)(λ⁻¹ − λ⁻⁷), closer with every level.
+  const double R0 = 0.15, p_amb = 101325.0, T = 293.15;
+  const MembraneMaterial nh = material(MembraneLaw::NeoHookean);
+  auto law = [&](double l) {
+    return 2 * nh.shear_modulus * nh.thickness / R0 * (1 / l - std::pow(l, -7));
+  };
+  double previous[4] = {1, 1, 1, 1};
+  for (int level = 3; level <= 5; ++level) {
+    const EnvelopeModel env = make_membrane_envelope(icosphere(level, R0), 0.004, nh);
+    int k = 0;
+    for (double target : {1.15, 1.3, 1.6, 2.2}) {  // two before the peak (1.383), two after
+      Gas gas;
+      gas.temperature = T;
+      gas.moles =
+          (p_amb + law(target)) * std::pow(target, 3) * env.rest_volume / (kGasConstant * T);
+      const EquilibriumResult r = solve_equilibrium(env, gas, p_amb);
+      const double l = std::cbrt(r.volume / env.rest_volume);
+      const double error = std::abs(r.gauge / law(l) - 1.0);
+      INFO("level " << level << " target " << target << ": lambda " << l << ", gauge " << r.gauge
+                    << " Pa, law " << law(l) << " Pa, error " << error << " (" << r.iterations
+                    << " Newton, " << r.cg_iterations << " CG)");
+      CHECK(r.converged);
+      CHECK(l == Approx(target).epsilon(0.02));
+      if (level == 5) CHECK(error < 5e-3);
+      // falls with refinement, 4x per level: second order in the edge length (measured 4.0 and
+      // 4.0; 3.9e-3, 9.7e-4 and 2.4e-4 at levels 3, 4, 5 on every stretch)
+      if (level > 3) {
+        CHECK(previous[k] / error > 3.0);
+        CHECK(previous[k] / error < 5.0);
+      }
+      previous[k++] = error;
+    }
+  }
+}
+
+TEST_CASE("The dynamic integrators refuse a membrane envelope until they carry its forces", "[physics][membrane]") {
+  const EnvelopeModel env = make_membrane_envelope(icosphere(2, 0.15), 0.004, material(MembraneLaw::NeoHookean));
+  Gas gas;
+  gas.moles = 0.6;
+  CHECK_THROWS_WITH(Simulation(env, gas, Environment{}, SimulationOptions{}), Catch::Contains("static solver only"));
 }

@@ -3,8 +3,11 @@
 /// The elastic envelope: rest mesh, per-edge stiffness and lumped masses.
 
 #include <Eigen/Core>
+#include <optional>
+#include <vector>
 
 #include "balloon/geometry/tri_mesh.hpp"
+#include "balloon/physics/membrane.hpp"
 
 namespace balloon {
 
@@ -28,6 +31,11 @@ struct EnvelopeModel {
   double total_mass = 0;        ///< Σ m_i, kg
   double rest_volume = 0;       ///< m³
   double rest_area = 0;         ///< m²
+  /// A hyperelastic membrane instead of the springs (issue 13, so far in the static solver
+  /// only): when set, the envelope's elastic energy is Σ_f H0 A0 W over the faces and
+  /// `stiffness` is unused.
+  std::optional<MembraneMaterial> membrane;
+  std::vector<MembraneRest> membrane_rest;  ///< #F, when `membrane` is set
 };
 
 /// Builds the envelope model: m_i = M Σ_{f∋i} A_f / (3 A) (a third of each incident rest triangle's
@@ -37,5 +45,9 @@ struct EnvelopeModel {
 /// Throws InvalidInput for a non-positive mass, stiffness, modulus or thickness, or a mesh with a
 /// zero-area face.
 EnvelopeModel make_envelope(TriMesh rest, double envelope_mass, const Material& material);
+
+/// The same envelope with a hyperelastic membrane for its rubber (masses as above; the rest
+/// data of every face). Throws InvalidInput for a non-physical material or mass.
+EnvelopeModel make_membrane_envelope(TriMesh rest, double envelope_mass, const MembraneMaterial& membrane);
 
 }  // namespace balloon

@@ -1,10 +1,14 @@
 #pragma once
 /// \file potential.hpp
 /// The envelope's potential energy U = Σ_e ½ k_e (L − L0)² + U_gas(V) + p_ambient V, its gradient
-/// and Hessian-vector products (matrix-free). With an isothermal gas U_gas = −p0 V0 ln V, which is
-/// SPEC's U = Σ ½ k (L − L0)² − p0 V0 ln V + p_amb V. −∇U is the elastic plus gauge-pressure force.
+/// and Hessian-vector products (matrix-free). With a membrane envelope (envelope.hpp) the
+/// springs' term is the membrane's Σ_f H0 A0 W instead, and its Hessian is each triangle's
+/// projected (positive semi-definite) block, whether or not `psd` is asked. With an isothermal
+/// gas U_gas = −p0 V0 ln V, which is SPEC's U = Σ ½ k (L − L0)² − p0 V0 ln V + p_amb V. −∇U is the
+/// elastic plus gauge-pressure force.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "balloon/physics/envelope.hpp"
 #include "balloon/physics/gas.hpp"
@@ -48,6 +52,7 @@ class Potential {
   Vertices X_;            // linearization point
   Vertices grad_volume_;  // ∇V at X_
   double volume_ = 0, pressure_ = 0, dp_dv_ = 0;
+  std::vector<TriangleHessian> membrane_hessians_;  // #F projected blocks at X_ (membranes)
 };
 
 /// U as the function Newton minimises (newton.hpp): the static solver's objective. Holds a
