@@ -6,16 +6,18 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/physics/atmosphere.hpp"
-#include "balloon/physics/simulation.hpp"
 #include "balloon/physics/equilibrium.hpp"
 #include "balloon/physics/gas.hpp"
+#include "balloon/physics/simulation.hpp"
 
 using namespace balloon;
 
@@ -310,9 +312,64 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("The dynamic integrators refuse a membrane envelope until they carry its forces", "[physics][membrane]") {
-  const EnvelopeModel env = make_membrane_envelope(icosphere(2, 0.15), 0.004, material(MembraneLaw::NeoHookean));
+TEST_CASE(
+    "Static solver on Mooney-Rivlin and Gent icospheres follows their thin-sphere laws, past the "
+    "dip and near the limit",
+    "[physics][membrane][equilibrium]") {
+  // Mooney–Rivlin with c2/c1 = 0.1: (4 c1 H0 / R0)(λ⁻¹ − λ⁻⁷)(1 + (c2/c1) λ²), peak 1.4761,
+  // dip 3.1426, then rising again; Gent: the neo-Hookean law over 1 − (2λ² + λ⁻⁴ − 3)/Jm. Both
+  // written out here; level 4 and 5, at stretches on every branch.
+  const double R0 = 0.15, p_amb = 101325.0, T = 293.15;
+  MembraneMaterial mr = material(MembraneLaw::MooneyRivlin);
+  mr.c2 = 0.1 * mr.c1;
+  const MembraneMaterial gent = material(MembraneLaw::Gent);  // Jm = 12: the limit at λ ≈ 2.6
+  auto mr_law = [&](double l) {
+    return 4 * mr.c1 * mr.thickness / R0 * (1 / l - std::pow(l, -7)) * (1 + 0.1 * l * l);
+  };
+  auto gent_law = [&](double l) {
+    return 2 * gent.shear_modulus * gent.thickness / R0 * (1 / l - std::pow(l, -7)) /
+           (1 - (2 * l * l + std::pow(l, -4) - 3) / gent.jm);
+  };
+  struct Case {
+    const MembraneMaterial* m;
+    std::function<double(double)> law;
+    std::vector<double> targets;
+  };
+  const Case cases[] = {{&mr, mr_law, {1.2, 2.0, 3.6}},       // rising, falling, past the dip
+                        {&gent, gent_law, {1.2, 1.8, 2.4}}};  // the last one stiffening hard
+  for (const Case& c : cases) {
+    for (double target : c.targets) {
+      double error4 = 0;
+      for (int level = 4; level <= 5; ++level) {
+        const EnvelopeModel env = make_membrane_envelope(icosphere(level, R0), 0.004, *c.m);
+        Gas gas;
+        gas.temperature = T;
+        gas.moles =
+            (p_amb + c.law(target)) * std::pow(target, 3) * env.rest_volume / (kGasConstant * T);
+        const EquilibriumResult r = solve_equilibrium(env, gas, p_amb);
+        const double l = std::cbrt(r.volume / env.rest_volume);
+        const double error = std::abs(r.gauge / c.law(l) - 1.0);
+        INFO("law " << static_cast<int>(c.m->law) << " level " << level << " target " << target
+                    << ": lambda " << l << ", gauge " << r.gauge << " Pa, law " << c.law(l)
+                    << " Pa, error " << error);
+        CHECK(r.converged);
+        CHECK(l == Approx(target).epsilon(0.02));
+        if (level == 4) error4 = error;
+        if (level == 5) {
+          CHECK(error < 5e-3);
+          CHECK(error < error4);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("The dynamic integrators refuse a membrane envelope until they carry its forces",
+          "[physics][membrane]") {
+  const EnvelopeModel env =
+      make_membrane_envelope(icosphere(2, 0.15), 0.004, material(MembraneLaw::NeoHookean));
   Gas gas;
   gas.moles = 0.6;
-  CHECK_THROWS_WITH(Simulation(env, gas, Environment{}, SimulationOptions{}), Catch::Contains("static solver only"));
+  CHECK_THROWS_WITH(Simulation(env, gas, Environment{}, SimulationOptions{}),
+                    Catch::Contains("static solver only"));
 }
