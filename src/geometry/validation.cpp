@@ -188,7 +188,7 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
   const auto nf = static_cast<size_t>(F.rows());
   r.vertices = static_cast<long>(nv);
   r.faces = static_cast<long>(nf);
-  if (!options.self_intersections) r.self_intersecting_pairs = -1;
+  r.self_intersecting_pairs = options.self_intersections ? 0 : -1;  // -1: not checked
   if (nf == 0) {
     r.unused_vertices = r.vertices;
     describe(r);
@@ -333,7 +333,6 @@ ValidationReport validate(const Vertices& V, const Faces& F, const ValidationOpt
     r.genus = static_cast<int>((2 * r.components - chi) / 2);
   }
 
-  r.self_intersecting_pairs = -1;
   if (options.self_intersections) r.self_intersecting_pairs = count_self_intersections(
         V, F,
         options.threads == ValidationOptions::Threads::Parallel ||

@@ -116,7 +116,7 @@ Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
   try {
     air = scene.environment.ambient.at(scene.position.z());
   } catch (const OutOfModelRange& e) {
-    throw OutOfModelRange(scene.name + ": 'envelope.position' starts the envelope outside the air model: " + e.what() +
+    throw OutOfModelRange(printable(scene.name, 80) + ": 'envelope.position' starts the envelope outside the air model: " + e.what() +
                           "; move it into the range");
   }
   if (scene.fill == Scene::Fill::Moles) {
@@ -314,10 +314,11 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
   }
   const bool stopped_early = s.status == "diverged" || s.status == "failed";
   try {
+    s.final_state = sim.diagnostics();  // the last good state: the summary's, and the series' last row
     if (stopped_early) {
       // The series (and, unless writing was what failed, a frame) end at the last good state, the
       // state the summary reports.
-      if (!series_lost && sim.time() > series_time) add_row(sim.diagnostics());
+      if (!series_lost && sim.time() > series_time) add_row(s.final_state);
       if (!output_failed && scene.frame_every > 0 && sim.time() > frame_time) write_frame();
     }
     if (sim.popped()) {
@@ -327,7 +328,6 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
     if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(sim.steps()) + " steps";
     s.steps = sim.steps();
     s.simulated_time = sim.time();
-    s.final_state = sim.diagnostics();
     {
       // Every drag-area method on the final shape, along the final relative flow.
       const Eigen::Vector3d u = s.final_state.velocity - scene.environment.wind;

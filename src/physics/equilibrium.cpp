@@ -27,17 +27,10 @@ constexpr int kBracketSteps = 603;
 
 /// The largest sum of elastic force magnitudes on one vertex: over its springs, or over its
 /// membrane triangles' corner forces.
-double spring_force_scale(const EnvelopeModel& env, const Vertices& X) {
+double elastic_force_scale(const EnvelopeModel& env, const Vertices& X) {
   if (env.membrane) {
-    const Faces& F = env.rest.F();
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(X.rows());
-    TriangleGradient g;
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      TriangleCorners x;
-      for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
-      membrane_element(*env.membrane, env.membrane_rest[f], x, &g);
-      for (int v = 0; v < 3; ++v) sum(F(f, v)) += g.segment<3>(3 * v).norm();
-    }
+    membrane_energy(*env.membrane, env.membrane_rest, env.rest.F(), X, nullptr, &sum);
     return sum.maxCoeff();
   }
   return spring_force_sums(env.rest.edges(), env.rest.rest_lengths(), env.stiffness, X).maxCoeff();
@@ -98,14 +91,14 @@ EquilibriumResult solve_equilibrium(const EnvelopeModel& envelope, const Gas& ga
   NewtonOptions no;
   no.remove_rigid_motion = true;
   no.max_iterations = options.max_iterations;
-  double scale = spring_force_scale(envelope, X);
+  double scale = elastic_force_scale(envelope, X);
   for (int round = 0; round < 3; ++round) {
     no.gradient_tolerance = options.tolerance * scale;
     const NewtonResult nr = minimize_newton(f, X, no);
     r.iterations += nr.iterations;
     r.cg_iterations += nr.cg_iterations;
     r.gradient_norm = nr.gradient_norm;
-    const double new_scale = spring_force_scale(envelope, X);
+    const double new_scale = elastic_force_scale(envelope, X);
     const bool same_scale = std::abs(new_scale - scale) <= 0.01 * scale;
     scale = new_scale;
     r.converged = nr.gradient_norm <= options.tolerance * scale;

@@ -34,7 +34,8 @@ void Simulation::implicit_step(double h) {
   // predicted one when the balloon starts the step at rest in still air.
   const double V0 = w.volume_state == steps_state_ ? w.volume : enclosed_volume(X_, env_.rest.F());
   const Eigen::Vector3d centroid = mass_centroid(X_);
-  const Eigen::Vector3d f_ext = gravity_buoyancy(centroid, V0);
+  const AirState air_n = envr_.ambient.at(centroid.z());  // the air at x_n, for the whole step
+  const Eigen::Vector3d f_ext = gravity_buoyancy(air_n.density, V0);
   const Eigen::Vector3d v_mean = Vel_.transpose() * env_.weight;
   ImplicitDissipation dissipation;
   dissipation.air = opt_.air_damping;
@@ -47,7 +48,7 @@ void Simulation::implicit_step(double h) {
     const Eigen::Vector3d dir = u_n.squaredNorm() > 0 ? u_n : u_pred;
     if (dir.squaredNorm() > 0) {
       last_drag_area_ = drag_->area(X_, env_.rest.F(), dir.normalized(), V0);
-      const double rho = envr_.ambient.at(centroid.z()).density;
+      const double rho = air_n.density;
       dissipation.drag = envr_.drag_coefficient * rho * last_drag_area_;
       drag_n = drag_force(envr_.drag_coefficient, rho, u_n, last_drag_area_);
     }
@@ -77,7 +78,7 @@ void Simulation::implicit_step(double h) {
   // check's while X_ has not moved since
   const bool lengths_current =
       w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
-  w.objective.begin_step(env_, popped() ? nullptr : &gas_, envr_.ambient.at(centroid.z()).pressure,
+  w.objective.begin_step(env_, popped() ? nullptr : &gas_, air_n.pressure,
                          X_, w.x_tilde, mass, h, opt_.edge_damping,
                          lengths_current ? lengths_.data() : nullptr, threads_, dissipation);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,

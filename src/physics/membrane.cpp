@@ -154,6 +154,27 @@ double membrane_element(const MembraneMaterial& m, const MembraneRest& rest,
   return k * s.W;
 }
 
+TriangleCorners face_corners(const Vertices& X, const Faces& F, Eigen::Index f) {
+  TriangleCorners x;
+  for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
+  return x;
+}
+
+double membrane_energy(const MembraneMaterial& m, const std::vector<MembraneRest>& rest, const Faces& F,
+                       const Vertices& X, Vertices* G, Eigen::VectorXd* force_sums) {
+  const bool want = G != nullptr || force_sums != nullptr;
+  double U = 0;
+  TriangleGradient g;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    U += membrane_element(m, rest[f], face_corners(X, F, f), want ? &g : nullptr);
+    for (int v = 0; v < 3; ++v) {
+      if (G) G->row(F(f, v)) += g.segment<3>(3 * v).transpose();
+      if (force_sums) (*force_sums)(F(f, v)) += g.segment<3>(3 * v).norm();
+    }
+  }
+  return U;
+}
+
 Eigen::Vector2d principal_stretches(const MembraneRest& rest, const TriangleCorners& x) {
   Eigen::Matrix<double, 3, 2> Ds;
   Ds.col(0) = x.col(1) - x.col(0);

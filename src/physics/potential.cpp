@@ -4,35 +4,13 @@
 #include "balloon/physics/forces.hpp"
 
 namespace balloon {
-namespace {
-
-TriangleCorners corners(const Vertices& X, const Faces& F, Eigen::Index f) {
-  TriangleCorners x;
-  for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
-  return x;
-}
-
-/// Σ_f H0 A0 W, its gradient added to G when not null.
-double membrane_energy(const EnvelopeModel& env, const Vertices& X, Vertices* G) {
-  const Faces& F = env.rest.F();
-  double U = 0;
-  TriangleGradient g;
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    U += membrane_element(*env.membrane, env.membrane_rest[f], corners(X, F, f), G ? &g : nullptr);
-    if (G)
-      for (int v = 0; v < 3; ++v) G->row(F(f, v)) += g.segment<3>(3 * v).transpose();
-  }
-  return U;
-}
-
-}  // namespace
 
 Potential::Potential(const EnvelopeModel& envelope, const Gas* gas, double ambient_pressure)
     : env_(envelope), gas_(gas), p_ambient_(ambient_pressure) {}
 
 double Potential::energy(const Vertices& X) const {
   const TriMesh& m = env_.rest;
-  double U = env_.membrane ? membrane_energy(env_, X, nullptr)
+  double U = env_.membrane ? membrane_energy(*env_.membrane, env_.membrane_rest, m.F(), X)
                            : spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, nullptr);
   if (gas_) {
     const double V = enclosed_volume(X, m.F());
@@ -44,7 +22,7 @@ double Potential::energy(const Vertices& X) const {
 double Potential::gradient(const Vertices& X, Vertices& G) const {
   const TriMesh& m = env_.rest;
   G.setZero(X.rows(), 3);
-  double U = env_.membrane ? membrane_energy(env_, X, &G)
+  double U = env_.membrane ? membrane_energy(*env_.membrane, env_.membrane_rest, m.F(), X, &G)
                            : spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, &G);
   if (gas_) {
     const double V = enclosed_volume(X, m.F());
@@ -62,7 +40,7 @@ void Potential::linearize(const Vertices& X) {
     const Faces& F = env_.rest.F();
     membrane_hessians_.resize(F.rows());
     for (Eigen::Index f = 0; f < F.rows(); ++f)
-      membrane_element(*env_.membrane, env_.membrane_rest[f], corners(X, F, f), nullptr,
+      membrane_element(*env_.membrane, env_.membrane_rest[f], face_corners(X, F, f), nullptr,
                        &membrane_hessians_[f]);
   }
   if (gas_) {

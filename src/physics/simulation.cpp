@@ -96,11 +96,11 @@ double Simulation::ambient_pressure() const {
   return envr_.ambient.at(mass_centroid(X_).z()).pressure;
 }
 
-Eigen::Vector3d Simulation::gravity_buoyancy(const Eigen::Vector3d& centroid, double V) const {
+Eigen::Vector3d Simulation::gravity_buoyancy(double air_density, double V) const {
   // (M + m_gas) g − ρ_air V g
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   Eigen::Vector3d f = (env_.total_mass + gas_mass) * envr_.gravity;
-  if (envr_.buoyancy && !popped()) f -= envr_.ambient.at(centroid.z()).density * V * envr_.gravity;  // Archimedes
+  if (envr_.buoyancy && !popped()) f -= air_density * V * envr_.gravity;  // Archimedes
   return f;
 }
 
@@ -108,7 +108,7 @@ Eigen::Vector3d Simulation::whole_force(const Vertices& X, const Eigen::Vector3d
                                         const Eigen::Vector3d& velocity, double V) {
   // F = (M + m_gas) g − ρ_air V g + ½ ρ_air C_d A⊥ |u| (−u), u = v − wind: on the whole balloon.
   const AirState air = envr_.ambient.at(centroid.z());
-  Eigen::Vector3d whole = gravity_buoyancy(centroid, V);
+  Eigen::Vector3d whole = gravity_buoyancy(air.density, V);
   const Eigen::Vector3d u = velocity - envr_.wind;
   if (envr_.drag_coefficient > 0 && u.squaredNorm() > 0 && drag_) {
     last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized(), V);

@@ -237,8 +237,7 @@ TEST_CASE(
     const Vertices X = l * mesh.V();
     double dE = 0;  // Σ ∂E/∂x · x (the derivative along x → (1 + ε) x)
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      TriangleCorners x;
-      for (int v = 0; v < 3; ++v) x.col(v) = X.row(F(f, v)).transpose();
+      const TriangleCorners x = face_corners(X, F, f);
       TriangleGradient g;
       membrane_element(nh, rest[f], x, &g);
       for (int v = 0; v < 3; ++v) dE += g.segment<3>(3 * v).dot(x.col(v));

@@ -135,8 +135,8 @@ inline void check_against_cgal(const ValidationReport& r, const ReferenceVerdict
 /// validate() and cgal_reference_verdict() on the same polygons, compared. Where CGAL had to leave
 /// polygons out (a repeated corner, fewer than three corners), the mesh without them is compared
 /// as well, so that the rest of it is held to every check.
-inline void cross_check(const Vertices& V, const std::vector<std::vector<int>>& polygons) {
-  const ReferenceVerdict c = cgal_reference_verdict(V, polygons);
+inline void cross_check(const Vertices& V, const std::vector<std::vector<int>>& polygons,
+                        const ReferenceVerdict& c) {
   check_against_cgal(validate(V, polygons), c);
   if (c.dropped_polygons > 0) {
     std::vector<std::vector<int>> kept;
@@ -153,13 +153,19 @@ inline void cross_check(const Vertices& V, const std::vector<std::vector<int>>& 
   }
 }
 
+inline void cross_check(const Vertices& V, const std::vector<std::vector<int>>& polygons) {
+  cross_check(V, polygons, cgal_reference_verdict(V, polygons));
+}
+
 inline void cross_check(const Vertices& V, const Faces& F) {
   std::vector<std::vector<int>> polygons(static_cast<size_t>(F.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     polygons[static_cast<size_t>(f)] = {F(f, 0), F(f, 1), F(f, 2)};
-  // validate(V, F) is the overload the importer and the simulator use: compare it too.
-  check_against_cgal(validate(V, F), cgal_reference_verdict(V, F));
-  cross_check(V, polygons);
+  // validate(V, F) is the overload the importer and the simulator use: compare it too, with the
+  // one CGAL verdict (cgal_reference_verdict(V, F) is the same polygons' verdict)
+  const ReferenceVerdict c = cgal_reference_verdict(V, polygons);
+  check_against_cgal(validate(V, F), c);
+  cross_check(V, polygons, c);
 }
 
 }  // namespace balloon::test

@@ -15,6 +15,9 @@
 /// passes still run the spring net.
 
 #include <Eigen/Core>
+#include <vector>
+
+#include "balloon/geometry/tri_mesh.hpp"
 
 namespace balloon {
 
@@ -66,6 +69,15 @@ using TriangleHessian = Eigen::Matrix<double, 9, 9>;
 double membrane_element(const MembraneMaterial& material, const MembraneRest& rest,
                         const TriangleCorners& x, TriangleGradient* gradient = nullptr,
                         TriangleHessian* hessian = nullptr, bool project = true);
+
+/// The corners of face f of X (#V by 3) as a TriangleCorners.
+TriangleCorners face_corners(const Vertices& X, const Faces& F, Eigen::Index f);
+
+/// Σ_f H0 A0 W over the faces F (#F by 3) of X (#V by 3), `rest` holding the faces' rest data
+/// (#F). When given, adds the gradient to G (#V by 3, sized by the caller) and the magnitude of
+/// each corner force to `force_sums` (#V): the elastic force scale of a tolerance.
+double membrane_energy(const MembraneMaterial& material, const std::vector<MembraneRest>& rest, const Faces& F,
+                       const Vertices& X, Vertices* G = nullptr, Eigen::VectorXd* force_sums = nullptr);
 
 /// The principal in-plane stretches λ1 ≥ λ2 of the triangle at `x` (square roots of C's
 /// eigenvalues): what popping watches for membranes.

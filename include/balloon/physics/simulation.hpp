@@ -150,7 +150,7 @@ class Simulation {
   void check_state(double h, bool finite, double V, double internal);
   Eigen::Vector3d whole_force(const Vertices& X, const Eigen::Vector3d& centroid, const Eigen::Vector3d& velocity,
                               double volume);  // gravity, buoyancy, drag on the whole balloon, N
-  Eigen::Vector3d gravity_buoyancy(const Eigen::Vector3d& centroid, double volume) const;  // N
+  Eigen::Vector3d gravity_buoyancy(double air_density, double volume) const;  // N
   void implicit_step(double h);
   [[noreturn]] void diverge(double h, const std::string& why);
   double ambient_pressure() const;
