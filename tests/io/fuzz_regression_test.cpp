@@ -12,6 +12,7 @@
 #include "balloon/geometry/weld.hpp"
 #include "balloon/io/mesh_reader.hpp"
 #include "balloon/io/scene.hpp"
+#include "support/printable_check.hpp"
 
 using namespace balloon;
 namespace fs = std::filesystem;
@@ -35,14 +36,6 @@ std::vector<fs::path> inputs(const std::string& kind) {
   return out;
 }
 
-/// Printable ASCII only: what balloon's messages must be, whatever bytes the input held.
-bool printable_ascii(const std::string& s) {
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c > 0x7e) return false;
-  }
-  return true;
-}
 
 /// ASCII without control characters but the line feed (and DEL, which a terminal ignores): what
 /// scene_to_json prints (JSON escapes the C0 controls, ensure_ascii everything from 0x80).
@@ -149,7 +142,7 @@ TEST_CASE("Fuzz-style: every refusal of random or mutated mesh bytes is printabl
     } catch (const Error& e) {
       ++refused[static_cast<size_t>(std::find(formats, formats + 4, format) - formats)];
       INFO(format << " input " << printable(bytes, 200));
-      REQUIRE(printable_ascii(e.what()));
+      REQUIRE(test::printable_ascii(e.what()));
     }
   }
   for (const long n : refused) CHECK(n > 500);  // every reader's error paths are reached
@@ -174,7 +167,7 @@ TEST_CASE("Fuzz-style: every refusal of random or mutated scene text is printabl
     } catch (const Error& e) {
       ++refused;
       INFO("scene " << printable(text, 300));
-      REQUIRE(printable_ascii(e.what()));
+      REQUIRE(test::printable_ascii(e.what()));
     }
   }
   CHECK(refused > 1000);

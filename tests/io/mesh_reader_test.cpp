@@ -5,6 +5,7 @@
 #include <string>
 
 #include "balloon/errors.hpp"
+#include "support/printable_check.hpp"
 
 using namespace balloon;
 
@@ -156,11 +157,6 @@ std::string refusal(const std::string& bytes, const std::string& format, const s
   }
   return "(accepted)";
 }
-bool has_raw_control(const std::string& s) {
-  for (const char c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return true;
-  return false;
-}
 }  // namespace
 
 TEST_CASE("Readers quote the file's bytes in messages as printable text: ESC, CR, NUL, 0xff escaped", "[reader][printable]") {
@@ -169,7 +165,7 @@ TEST_CASE("Readers quote the file's bytes in messages as printable text: ESC, CR
   // its first binary token.
   const std::string s = refusal("solid x\n\x1b[31m\0\xff\x91W\r\n"s, "stl", "a.stl");
   CHECK(s == "a.stl, line 2: unexpected '\\x1b[31m\\x00\\xff\\x91W' in ASCII STL");
-  CHECK_FALSE(has_raw_control(s));
+  CHECK(test::printable_ascii(s));
   const std::string o = refusal("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \x1b]0;title\x07\n", "obj", "a.obj");
   CHECK(o == "a.obj, line 4: face corner '\\x1b]0;title\\x07' is not a vertex index (1-based, or negative to count back)");
   const std::string off = refusal("\x1b[2JOF\n", "off", "a.off");
@@ -185,7 +181,7 @@ TEST_CASE("Readers quote the file's bytes in messages as printable text: ESC, CR
   const std::string ply4 = refusal("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                                    "property float z\nend_header\n0 0 \x1b[1m\n", "ply", "a.ply");
   CHECK_THAT(ply4, Catch::Contains("'\\x1b[1m' is not a number"));
-  for (const std::string& m : {o, off, off2, ply, ply2, ply3, ply4}) CHECK_FALSE(has_raw_control(m));
+  for (const std::string& m : {o, off, off2, ply, ply2, ply3, ply4}) CHECK(test::printable_ascii(m));
   // Quotes are cut at 40 bytes of the file.
   const std::string longer = refusal("solid\n" + std::string(100, 'Z') + "\n", "stl");
   CHECK_THAT(longer, Catch::Contains("'" + std::string(40, 'Z') + "...'"));

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "balloon/errors.hpp"
+#include "support/printable_check.hpp"
 
 using namespace balloon;
 
@@ -38,13 +39,6 @@ std::string unescape(const std::string& s) {
   return out;
 }
 
-bool all_printable_ascii(const std::string& s) {
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c > 0x7e) return false;
-  }
-  return true;
-}
 
 std::string random_bytes(std::mt19937& rng, size_t max_len) {
   std::uniform_int_distribution<size_t> len(0, max_len);
@@ -103,7 +97,7 @@ TEST_CASE("printable on every byte and on random bytes: printable ASCII that dec
     const std::string one(1, static_cast<char>(c));
     const std::string q = printable(one);
     INFO("byte " << c << " -> " << q);
-    CHECK(all_printable_ascii(q));
+    CHECK(test::printable_ascii(q));
     CHECK(unescape(q) == one);
     CHECK((q.size() == 1) == (c >= 0x20 && c <= 0x7e && c != '\\'));
   }
@@ -111,7 +105,7 @@ TEST_CASE("printable on every byte and on random bytes: printable ASCII that dec
   for (int k = 0; k < 2000; ++k) {
     const std::string s = random_bytes(rng, 64);
     const std::string q = printable(s);
-    REQUIRE(all_printable_ascii(q));
+    REQUIRE(test::printable_ascii(q));
     REQUIRE(unescape(q) == s);
   }
 }

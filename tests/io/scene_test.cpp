@@ -11,6 +11,7 @@
 #include "balloon/io/export.hpp"
 #include "balloon/io/mesh_reader.hpp"
 #include "balloon/io/runner.hpp"
+#include "support/printable_check.hpp"
 
 using namespace balloon;
 namespace fs = std::filesystem;
@@ -346,26 +347,21 @@ TEST_CASE("Scene messages quote keys, values, file names and JSON errors as prin
     }
     return std::string("(accepted)");
   };
-  auto raw_control = [](const std::string& s) {
-    for (const char c : s)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return true;
-    return false;
-  };
   const std::string key = msg(R"({"solver": {"d\u001b[31mt": 1}})");
   CHECK_THAT(key, Catch::Contains("'solver.d\\x1b[31mt' is not a known key"));
-  CHECK_FALSE(raw_control(key));
+  CHECK(test::printable_ascii(key));
   const std::string choice = msg(R"({"drag": {"area": "\r\u001b]0;x\u0007\u00e9"}})");
   CHECK_THAT(choice, Catch::Contains("got \"\\r\\x1b]0;x\\x07\\xc3\\xa9\""));
-  CHECK_FALSE(raw_control(choice));
+  CHECK(test::printable_ascii(choice));
   const std::string syntax = msg("{\"a\": \x1b[31m}");
   CHECK_THAT(syntax, Catch::Contains("line 1, column 7: the scene is not valid JSON (syntax error while parsing value"));
   CHECK_THAT(syntax, Catch::Contains("<U+001B>"));
-  CHECK_FALSE(raw_control(syntax));
+  CHECK(test::printable_ascii(syntax));
   const std::string utf8 = msg("{\"a\": \"\xff\"}");
   CHECK_THAT(utf8, Catch::Contains("ill-formed UTF-8 byte; last read: '\"\\xff'"));
   const std::string name = msg(R"({"solver": {"dt": 0}})", "evil\x1b[2J\r.json");
   CHECK_THAT(name, Catch::StartsWith("evil\\x1b[2J\\r.json: 'solver.dt' must be > 0"));
-  CHECK_FALSE(raw_control(name));
+  CHECK(test::printable_ascii(name));
   const Scene named = parse_scene(R"({"name": "\u001b[31mred\u009b"})", "n.json");
   const std::string printed = scene_to_json(named);
   CHECK_THAT(printed, Catch::Contains(R"("name": "\u001b[31mred\u009b")"));
