@@ -16,6 +16,18 @@
 using namespace balloon;
 namespace fs = std::filesystem;
 
+namespace {
+/// What parse_scene says refusing `text` as the file `name`, or "(accepted)".
+std::string refusal(const std::string& text, const std::string& name = "bad.json") {
+  try {
+    parse_scene(text, name);
+  } catch (const InvalidInput& e) {
+    return std::string(e.what());
+  }
+  return std::string("(accepted)");
+}
+}  // namespace
+
 TEST_CASE("An empty scene is the default scene, and printing and re-reading changes nothing", "[scene]") {
   const Scene s = parse_scene("{}", "empty.json");
   const Scene d = default_scene();
@@ -58,14 +70,7 @@ TEST_CASE("Scene keys are read with their units and choices", "[scene]") {
 }
 
 TEST_CASE("Bad scenes are rejected with the key's path and the reason", "[scene]") {
-  auto msg = [](const std::string& text) {
-    try {
-      parse_scene(text, "bad.json");
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
+  auto msg = [](const std::string& text) { return refusal(text); };
   CHECK_THAT(msg(R"({"gas": {"fil": {}}})"), Catch::Contains("bad.json") && Catch::Contains("'gas.fil' is not a known key"));
   CHECK_THAT(msg(R"({"solver": {"dt": "fast"}})"), Catch::Contains("'solver.dt' must be a number, got a string"));
   CHECK_THAT(msg(R"({"solver": {"dt": 0}})"), Catch::Contains("'solver.dt' must be > 0"));
@@ -275,14 +280,7 @@ TEST_CASE("Constant ambient air obeys the ideal gas law: density follows pressur
 }
 
 TEST_CASE("Ambient pressure, temperature and density that disagree with the ideal gas law are refused", "[scene][ambient]") {
-  auto msg = [](const std::string& text) {
-    try {
-      parse_scene(text, "air.json");
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
+  auto msg = [](const std::string& text) { return refusal(text, "air.json"); };
   // 1.3 kg/m^3 at 101325 Pa and 288.15 K is 6.1% above the law's 1.2250.
   const std::string m = msg(R"({"ambient": {"pressure": 101325, "temperature": 288.15, "density": 1.3}})");
   CHECK_THAT(m, Catch::StartsWith("air.json: 'ambient.density' 1.3 kg/m^3 is 6.12% above what the ideal gas law gives"));
@@ -339,14 +337,7 @@ TEST_CASE("The ambient density is the air the balloon feels: buoyancy scales wit
 }
 
 TEST_CASE("Scene messages quote keys, values, file names and JSON errors as printable text", "[scene][printable]") {
-  auto msg = [](const std::string& text, const std::string& name = "bad.json") {
-    try {
-      parse_scene(text, name);
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
+  auto msg = [](const std::string& text, const std::string& name = "bad.json") { return refusal(text, name); };
   const std::string key = msg(R"({"solver": {"d\u001b[31mt": 1}})");
   CHECK_THAT(key, Catch::Contains("'solver.d\\x1b[31mt' is not a known key"));
   CHECK(test::printable_ascii(key));
