@@ -9,6 +9,20 @@ balloon="$1"
 fail=0
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 check() { local name="$1"; shift; if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fail=1; fi; }
+series_ends_at_summary() {  # NAME DIR: the series' last row is at the summary's simulated_time
+  check "$1 series ends at the summary's time" bash -c "
+    t_csv=\$(tail -1 '$2/timeseries.csv' | cut -d, -f1)
+    t_sum=\$(grep '\"simulated_time\"' '$2/summary.json' | grep -o '[0-9][0-9.e+-]*' | tail -1)
+    awk -v a=\"\$t_csv\" -v b=\"\$t_sum\" 'BEGIN { exit !((a - b) < 1e-6 && (b - a) < 1e-6) }'"
+}
+frames_complete() {  # NAME DIR MIN: more than MIN frames, every one a complete, valid mesh
+  local frames=0 bad=0 f
+  for f in "$2"/frame_*.ply; do
+    frames=$((frames + 1))
+    "$balloon" check "$f" --no-self-intersections >/dev/null || bad=$((bad + 1))
+  done
+  check "$1 $frames frames, all complete" test "$frames" -gt "$3" -a "$bad" -eq 0
+}
 
 printf '{"gas": {"inflow": 0.01}, "solver": {"duration": 100}, "output": {"frame_every": 20, "series_every": 2}}' > "$tmp/long.json"
 for sig in INT TERM; do
@@ -25,16 +39,8 @@ for sig in INT TERM; do
   check "sig$sig summary interrupted" grep -q '"status": "interrupted"' "$out/summary.json"
   check "sig$sig no temporary files" bash -c "! ls -A '$out' | grep -q '^\\.'"
   check "sig$sig series complete" awk -F, 'END { exit !(NF == 15) }' "$out/timeseries.csv"
-  check "sig$sig series ends at the summary's time" bash -c "
-    t_csv=\$(tail -1 '$out/timeseries.csv' | cut -d, -f1)
-    t_sum=\$(grep '\"simulated_time\"' '$out/summary.json' | grep -o '[0-9][0-9.e+-]*' | tail -1)
-    awk -v a=\"\$t_csv\" -v b=\"\$t_sum\" 'BEGIN { exit !((a - b) < 1e-6 && (b - a) < 1e-6) }'"
-  frames=0; bad=0
-  for f in "$out"/frame_*.ply; do
-    frames=$((frames + 1))
-    "$balloon" check "$f" --no-self-intersections >/dev/null || bad=$((bad + 1))
-  done
-  check "sig$sig $frames frames, all complete" test "$frames" -gt 1 -a "$bad" -eq 0
+  series_ends_at_summary "sig$sig" "$out"
+  frames_complete "sig$sig" "$out" 1
 done
 
 # A balloon popped 0.5 m above the bottom of the standard atmosphere (-5 km) falls out of it: the
@@ -58,16 +64,8 @@ check "fall no temporary files" bash -c "! ls -A '$fall' | grep -q '^\.'"
 # at the summary's time, before the scene's end (10 s), and below the start (it fell).
 check "fall series complete, finite, increasing" awk -F, 'BEGIN { t = -1 } NR > 1 { if (NF != 15 || $0 ~ /nan|inf/ || $1 <= t) bad = 1; t = $1 } END { exit bad || NR < 10 }' "$fall/timeseries.csv"
 check "fall series ends inside the atmosphere" awk -F, 'END { exit !($10 >= -5000 && $10 < -4999.9 && $1 > 0 && $1 < 10) }' "$fall/timeseries.csv"
-check "fall series ends at the summary's time" bash -c "
-  t_csv=\$(tail -1 '$fall/timeseries.csv' | cut -d, -f1)
-  t_sum=\$(grep '\"simulated_time\"' '$fall/summary.json' | grep -o '[0-9][0-9.e+-]*' | tail -1)
-  awk -v a=\"\$t_csv\" -v b=\"\$t_sum\" 'BEGIN { exit !((a - b) < 1e-6 && (b - a) < 1e-6) }'"
-frames=0; bad=0
-for f in "$fall"/frame_*.ply; do
-  frames=$((frames + 1))
-  "$balloon" check "$f" --no-self-intersections >/dev/null || bad=$((bad + 1))
-done
-check "fall $frames frames, all complete" test "$frames" -gt 2 -a "$bad" -eq 0
+series_ends_at_summary fall "$fall"
+frames_complete fall "$fall" 2
 # The same scene starting below the range is bad input: exit 2, one message, nothing written.
 sed 's/-4999.5/-5000.5/' "$tmp/fall.json" > "$tmp/below.json"
 "$balloon" simulate "$tmp/below.json" --out "$tmp/below" >"$tmp/below.log" 2>&1; status=$?
