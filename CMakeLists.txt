@@ -1,10 +1,13 @@
 cmake_minimum_required(VERSION 3.22)
-project(balloon VERSION 0.1.0 LANGUAGES CXX)
+project(balloon VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Position-independent code everywhere: the static libraries link into the shared C library and
+# the Python module.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -40,10 +43,12 @@ set(BALLOON_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-co
 set(BALLOON_CGAL_WARNINGS -Wall -Wextra)  # CGAL headers are noisy under -Wconversion/-Wshadow
 
 # --- balloon_core: errors and helpers that every area uses ------------------------------------
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/balloon/version.hpp @ONLY)
 add_library(balloon_core STATIC
   src/errors.cpp
 )
-target_include_directories(balloon_core PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(balloon_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(balloon_core PRIVATE ${BALLOON_WARNINGS})
 
 # --- balloon_geometry: mesh, icosphere, validation, measures ----------------------------------

@@ -6,12 +6,13 @@
 #include <sstream>
 
 #include "balloon/errors.hpp"
+#include "balloon/version.hpp"
 #include "cli/commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"balloon: deformable balloon envelopes on verified triangle meshes"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "balloon 0.1.0");
+  app.set_version_flag("--version", "balloon " BALLOON_VERSION_STRING);
   std::function<int()> run;
   balloon::cli::add_check_command(app, run);
   balloon::cli::add_simulate_command(app, run);

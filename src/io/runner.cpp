@@ -227,6 +227,16 @@ Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, c
   return sim;
 }
 
+Simulation make_scene_simulation(const Scene& scene, std::string* drag_reason) {
+  if (!scene.bodies.empty())
+    throw InvalidInput(printable(scene.name, 80) + ": the scene has " + std::to_string(scene.bodies.size()) +
+                       " bodies and this drives one envelope: run it with `balloon simulate` (make_scene_world), "
+                       "or give the scene one envelope");
+  EnvelopeModel env = scene_envelope(scene, scene_mesh(scene));
+  const Gas gas = scene_gas(scene, env);
+  return make_scene_simulation(scene, env, gas, drag_reason);
+}
+
 World make_scene_world(const Scene& scene, std::string* drag_reason) {
   std::vector<Simulation> bodies;
   for (std::size_t i = 0; i < body_count(scene); ++i) {

@@ -84,6 +84,13 @@ Gas scene_gas(const Scene& scene, const EnvelopeModel& env);
 Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, const Gas& gas,
                                  std::string* drag_reason = nullptr);
 
+/// A one-body scene's simulation at its start, set up as run_scene sets it up: scene_mesh,
+/// scene_envelope, scene_gas and the drag-area method above, with the model the scene names
+/// (a tolerance is not applied here: choose_model does that). What the C API and the Python
+/// module create from a scene. Throws InvalidInput for a scene with `bodies` (make_scene_world
+/// runs those), and as scene_mesh, scene_envelope and scene_gas do.
+Simulation make_scene_simulation(const Scene& scene, std::string* drag_reason = nullptr);
+
 /// A scene's bodies (body_scene; scene_mesh, scene_envelope, scene_gas and make_scene_simulation
 /// for each) with its connections. A one-body scene gives a world of one body. Errors name the
 /// body ("bodies[1] (\"name\"): ...") and are thrown as for one body. *drag_reason: body 0's.
