@@ -12,7 +12,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(BALLOON_BUILD_TESTS "Build the Catch2 test suite" ON)
+include(GNUInstallDirs)
+# Tests (and install rules) by default only when balloon is the top-level project, not when a
+# consumer adds it with add_subdirectory / FetchContent.
+option(BALLOON_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(BALLOON_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(BALLOON_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 if(BALLOON_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -47,7 +51,9 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/balloon/versio
 add_library(balloon_core STATIC
   src/errors.cpp
 )
-target_include_directories(balloon_core PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include
+target_include_directories(balloon_core
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(balloon_core PRIVATE ${BALLOON_WARNINGS})
 
@@ -66,7 +72,8 @@ add_library(balloon_geometry STATIC
   src/geometry/sphere_meshes.cpp
   src/geometry/subdivide.cpp
 )
-target_include_directories(balloon_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(balloon_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_geometry
   PUBLIC balloon_core Eigen3::Eigen
   PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb embree)
@@ -91,7 +98,8 @@ add_library(balloon_io STATIC
   src/io/model_selection.cpp
   src/io/render.cpp
 )
-target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(balloon_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_io PUBLIC balloon_physics balloon_geometry PRIVATE assimp::assimp nlohmann_json::nlohmann_json embree PNG::PNG)
 target_compile_options(balloon_io PRIVATE ${BALLOON_WARNINGS})
 
@@ -112,7 +120,8 @@ add_library(balloon_physics STATIC
   src/physics/membrane.cpp
   src/physics/world.cpp
 )
-target_include_directories(balloon_physics PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(balloon_physics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_physics PUBLIC balloon_geometry)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(balloon_physics PRIVATE OpenMP::OpenMP_CXX)
@@ -139,6 +148,7 @@ target_compile_options(balloon PRIVATE ${BALLOON_WARNINGS})
 # What bounds the explicit edge pass (ns per edge of the fused kernel and of its parts).
 add_executable(balloon_edge_kernels tools/edge_kernels.cpp)
 target_link_libraries(balloon_edge_kernels PRIVATE balloon_physics balloon_geometry)
+target_include_directories(balloon_edge_kernels PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the internal kernels it times
 target_compile_options(balloon_edge_kernels PRIVATE ${BALLOON_WARNINGS} -fno-math-errno)
 
 add_executable(balloon_make_meshes tools/make_meshes.cpp)

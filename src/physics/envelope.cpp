@@ -8,7 +8,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 
 namespace balloon {
 

@@ -6,7 +6,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "balloon/physics/newton.hpp"
 #include "balloon/physics/potential.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "balloon/physics/newton.hpp"
 #include "balloon/physics/potential.hpp"
 #include "physics/simulation_internal.hpp"
@@ -22,7 +22,7 @@ namespace balloon {
 using detail::chunk_range;
 using detail::num;
 
-void Simulation::fused_evaluate(const double* before, double* lengths) {
+void Simulation::Impl::fused_evaluate(const double* before, double* lengths) {
   // One pass over the edges (springs, damping, survey) and one over the faces (volume, ∇V, and
   // a membrane's forces and survey) at (X_, Vel_), each half into its own buffer, the halves on
   // separate threads when threads_ = 2. (A membrane envelope's springs have k = 0: its edges
@@ -63,7 +63,7 @@ void Simulation::fused_evaluate(const double* before, double* lengths) {
   fused_state_ = steps_state_;
 }
 
-void Simulation::fused_prime() {
+void Simulation::Impl::fused_prime() {
   fused_ref_ = X_.colwise().mean().transpose();
   fused_centroid_ = mass_centroid(X_);
   fused_velocity_ = Vel_.transpose() * env_.weight;
@@ -90,7 +90,7 @@ struct VertexSums {
 };
 }  // namespace
 
-void Simulation::fused_substep(double h) {
+void Simulation::Impl::fused_substep(double h) {
   static_assert(kChunks == 2, "the vertex passes read two chunk buffers");
   const Integrator method = opt_.integrator;
   const bool verlet = method == Integrator::VelocityVerlet;

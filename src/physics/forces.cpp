@@ -1,4 +1,4 @@
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

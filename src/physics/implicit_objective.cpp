@@ -5,7 +5,7 @@
 #include <cmath>
 #include <utility>
 
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "physics/simulation_internal.hpp"
 #include "physics/spring_kernel.hpp"
 

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "balloon/physics/envelope.hpp"
+#include "physics/membrane_pass.hpp"
 #include "balloon/physics/gas.hpp"
 #include "balloon/physics/newton.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "balloon/physics/newton.hpp"
 #include "balloon/physics/potential.hpp"
 #include "physics/simulation_internal.hpp"
@@ -22,9 +22,9 @@ namespace balloon {
 using detail::chunk_range;
 using detail::num;
 
-void Simulation::implicit_step(double h) {
-  if (!implicit_) implicit_ = std::make_unique<ImplicitWorkspace>();
-  ImplicitWorkspace& w = *implicit_;
+void Simulation::Impl::implicit_step(double h) {
+  if (!implicit_) implicit_ = std::make_unique<detail::ImplicitWorkspace>();
+  detail::ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
   const Eigen::VectorXd& mass = vertex_mass_;
   // Gravity and buoyancy at x_n, spread over the vertices by mass (the volume at X_ is the last

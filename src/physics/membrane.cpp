@@ -1,4 +1,5 @@
 #include "balloon/physics/membrane.hpp"
+#include "physics/membrane_pass.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>

@@ -1,7 +1,7 @@
 #include "balloon/physics/potential.hpp"
 
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 
 namespace balloon {
 

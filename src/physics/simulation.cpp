@@ -11,7 +11,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "balloon/physics/newton.hpp"
 #include "balloon/physics/potential.hpp"
 #include "physics/simulation_internal.hpp"
@@ -21,7 +21,7 @@ namespace balloon {
 using detail::chunk_range;
 using detail::num;
 
-Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
+Simulation::Impl::Impl(EnvelopeModel envelope, Gas gas, Environment environment,
                        SimulationOptions options, const Eigen::Vector3d& position)
     : env_(std::move(envelope)), gas_(gas), envr_(std::move(environment)), opt_(options) {
   if (!(opt_.dt > 0) || !std::isfinite(opt_.dt))
@@ -49,13 +49,38 @@ Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
   drag_ = make_sphere_area();
 }
 
+Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment, SimulationOptions options,
+                       const Eigen::Vector3d& position)
+    : impl_(std::make_unique<Impl>(std::move(envelope), gas, std::move(environment), options, position)) {}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
 
-void Simulation::set_drag_area(std::unique_ptr<DragAreaMethod> method) { drag_ = std::move(method); }
-std::string Simulation::drag_method() const { return drag_ ? drag_->name() : "none"; }
+// The public interface forwards to the state behind it.
+void Simulation::set_drag_area(std::unique_ptr<DragAreaMethod> method) { impl_->set_drag_area(std::move(method)); }
+void Simulation::step() { impl_->step(); }
+double Simulation::stability_limit() const { return impl_->stability_limit(); }
+Diagnostics Simulation::diagnostics() const { return impl_->diagnostics(); }
+double Simulation::time() const { return impl_->time_; }
+long Simulation::steps() const { return impl_->steps_; }
+const Vertices& Simulation::positions() const { return impl_->X_; }
+const Vertices& Simulation::velocities() const { return impl_->Vel_; }
+const EnvelopeModel& Simulation::envelope() const { return impl_->env_; }
+const Gas& Simulation::gas() const { return impl_->gas_; }
+const SimulationOptions& Simulation::options() const { return impl_->opt_; }
+bool Simulation::popped() const { return impl_->pop_.has_value(); }
+const std::optional<PopEvent>& Simulation::pop_event() const { return impl_->pop_; }
+std::string Simulation::drag_method() const { return impl_->drag_method(); }
+long Simulation::drag_requests() const { return impl_->drag_ ? impl_->drag_->requests() : 0; }
+long Simulation::drag_evaluations() const { return impl_->drag_ ? impl_->drag_->evaluations() : 0; }
+int Simulation::implicit_newton_iterations() const { return impl_->newton_iterations_; }
+int Simulation::implicit_cg_iterations() const { return impl_->cg_iterations_; }
+void Simulation::set_state(const Vertices& X, const Vertices& Vel) { impl_->set_state(X, Vel); }
+void Simulation::set_moles(double moles) { impl_->set_moles(moles); }
 
-void Simulation::set_state(const Vertices& X, const Vertices& Vel) {
+void Simulation::Impl::set_drag_area(std::unique_ptr<DragAreaMethod> method) { drag_ = std::move(method); }
+std::string Simulation::Impl::drag_method() const { return drag_ ? drag_->name() : "none"; }
+
+void Simulation::Impl::set_state(const Vertices& X, const Vertices& Vel) {
   if (X.rows() != X_.rows() || Vel.rows() != X_.rows())
     throw InvalidInput("set_state: expected " + std::to_string(X_.rows()) + " vertices");
   X_ = X;
@@ -65,7 +90,7 @@ void Simulation::set_state(const Vertices& X, const Vertices& Vel) {
   if (implicit_) implicit_->scale_step = -1;
 }
 
-void Simulation::set_moles(double moles) {
+void Simulation::Impl::set_moles(double moles) {
   if (!std::isfinite(moles) || !(moles > 0))
     throw InvalidInput("set_moles: the amount of gas must be a positive number of moles, got " + num(moles));
   if (popped()) throw InvalidInput("set_moles: the envelope has popped, its gas is gone");
@@ -81,11 +106,11 @@ bool Simulation::threads_available() {
 #endif
 }
 
-Eigen::Vector3d Simulation::mass_centroid(const Vertices& X) const {
+Eigen::Vector3d Simulation::Impl::mass_centroid(const Vertices& X) const {
   return (X.transpose() * env_.weight);
 }
 
-double Simulation::force_scale(const Vertices& X) const {
+double Simulation::Impl::force_scale(const Vertices& X) const {
   const TriMesh& m = env_.rest;
   Eigen::VectorXd sum = elastic_force_sums(env_, X);
   if (!popped()) {
@@ -97,11 +122,11 @@ double Simulation::force_scale(const Vertices& X) const {
   return sum.maxCoeff();
 }
 
-double Simulation::ambient_pressure() const {
+double Simulation::Impl::ambient_pressure() const {
   return envr_.ambient.at(mass_centroid(X_).z()).pressure;
 }
 
-Eigen::Vector3d Simulation::gravity_buoyancy(double air_density, double V) const {
+Eigen::Vector3d Simulation::Impl::gravity_buoyancy(double air_density, double V) const {
   // (M + m_gas) g − ρ_air V g
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   Eigen::Vector3d f = (env_.total_mass + gas_mass) * envr_.gravity;
@@ -109,7 +134,7 @@ Eigen::Vector3d Simulation::gravity_buoyancy(double air_density, double V) const
   return f;
 }
 
-Eigen::Vector3d Simulation::whole_force(const Vertices& X, const Eigen::Vector3d& centroid,
+Eigen::Vector3d Simulation::Impl::whole_force(const Vertices& X, const Eigen::Vector3d& centroid,
                                         const Eigen::Vector3d& velocity, double V) {
   // F = (M + m_gas) g − ρ_air V g + ½ ρ_air C_d A⊥ |u| (−u), u = v − wind: on the whole balloon.
   const AirState air = envr_.ambient.at(centroid.z());
@@ -122,7 +147,7 @@ Eigen::Vector3d Simulation::whole_force(const Vertices& X, const Eigen::Vector3d
   return whole;
 }
 
-void Simulation::substep(double h) {
+void Simulation::Impl::substep(double h) {
   const Eigen::Index n = X_.rows();
   const bool fused = opt_.integrator != Integrator::ImplicitEuler;
   // Backward Euler takes the gas at the end of the step (pressure and mass): the inflow goes in
@@ -150,7 +175,7 @@ void Simulation::substep(double h) {
   if (fused) check_state(h, fused_finite_, fused_volume_, fused_internal_);
   else check_state(h, implicit_->finite, implicit_->volume, implicit_->internal);
 }
-void Simulation::step() {
+void Simulation::Impl::step() {
   const double h = opt_.dt / opt_.substeps;
   const bool fused = opt_.integrator != Integrator::ImplicitEuler;
   for (int s = 0; s < opt_.substeps; ++s) {
@@ -215,7 +240,7 @@ void Simulation::step() {
   ++steps_;
 }
 
-void Simulation::check_state(double h, bool finite, double V, double internal) {
+void Simulation::Impl::check_state(double h, bool finite, double V, double internal) {
   // `internal` is the kinetic energy of the motion relative to the centroid. Numerical
   // instability shows as this energy multiplying step after step (by (hω)² per step beyond the
   // limit), or growing past any physical budget: the most the gas ever held (max p V = n R T for
@@ -251,7 +276,7 @@ void Simulation::check_state(double h, bool finite, double V, double internal) {
                    " J, ten times more than the gas ever stored (" + num(budget_) + " J)");
 }
 
-void Simulation::diverge(double h, const std::string& why) {
+void Simulation::Impl::diverge(double h, const std::string& why) {
   double limit = 0;
   try {
     limit = stability_limit();
@@ -274,7 +299,7 @@ void Simulation::diverge(double h, const std::string& why) {
   throw SolverDiverged(msg);
 }
 
-double Simulation::stability_limit() const {
+double Simulation::Impl::stability_limit() const {
   // Power iteration for the largest eigenvalue of M^-1/2 K M^-1/2 (K: PSD stiffness of springs
   // and gas at the current state).
   Potential U(env_, popped() ? nullptr : &gas_, ambient_pressure());
@@ -305,7 +330,7 @@ double Simulation::stability_limit() const {
   return lambda > 0 ? 2.0 / std::sqrt(lambda) : 0.0;
 }
 
-Diagnostics Simulation::diagnostics() const {
+Diagnostics Simulation::Impl::diagnostics() const {
   Diagnostics d;
   d.time = time_;
   const MeshMeasures m = measure(X_, env_.rest.F());

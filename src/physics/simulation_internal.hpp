@@ -8,6 +8,8 @@
 #include <utility>
 
 #include "balloon/physics/simulation.hpp"
+#include "physics/membrane_pass.hpp"
+#include "physics/forces.hpp"
 #include "physics/implicit_objective.hpp"
 
 namespace balloon {
@@ -26,8 +28,10 @@ inline std::pair<Eigen::Index, Eigen::Index> chunk_range(Eigen::Index n, int c, 
 
 }  // namespace detail
 
+namespace detail {
+
 /// What the implicit step keeps between steps: the objective's caches and Newton's buffers.
-struct Simulation::ImplicitWorkspace {
+struct ImplicitWorkspace {
   ImplicitObjective objective;
   NewtonWorkspace newton;
   Vertices x_tilde, X;
@@ -41,6 +45,73 @@ struct Simulation::ImplicitWorkspace {
   long scale_step = -1;  // the substep it was computed at (-1: refresh at the next one)
   bool scale_popped = false;
   double floor = -1;  // k L0 of the stiffest spring
+};
+
+}  // namespace detail
+
+/// The simulation's state and passes behind Simulation's public interface (see simulation.hpp
+/// for what each public member does).
+class Simulation::Impl {
+ public:
+  Impl(EnvelopeModel envelope, Gas gas, Environment environment, SimulationOptions options,
+       const Eigen::Vector3d& position);
+  void set_drag_area(std::unique_ptr<DragAreaMethod> method);
+  void step();
+  double stability_limit() const;
+  Diagnostics diagnostics() const;
+  std::string drag_method() const;
+  void set_state(const Vertices& X, const Vertices& Vel);
+  void set_moles(double moles);
+  bool popped() const { return pop_.has_value(); }
+
+  void substep(double h);
+  void fused_substep(double h);                     // explicit, symplectic, Verlet
+  void fused_evaluate(const double* before, double* lengths);  // edge + face passes at X_, Vel_
+  void fused_prime();                               // vertex sums + evaluation at the current state
+  void check_state(double h, bool finite, double V, double internal);
+  Eigen::Vector3d whole_force(const Vertices& X, const Eigen::Vector3d& centroid, const Eigen::Vector3d& velocity,
+                              double volume);  // gravity, buoyancy, drag on the whole balloon, N
+  Eigen::Vector3d gravity_buoyancy(double air_density, double volume) const;  // N
+  void implicit_step(double h);
+  [[noreturn]] void diverge(double h, const std::string& why);
+  double ambient_pressure() const;
+  double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex
+  Eigen::Vector3d mass_centroid(const Vertices& X) const;
+
+  std::unique_ptr<detail::ImplicitWorkspace> implicit_;  // the implicit step's caches and buffers
+  EnvelopeModel env_;
+  Gas gas_;
+  Environment envr_;
+  SimulationOptions opt_;
+  Vertices X_, Vel_, A_;    // positions, velocities, cached acceleration (Verlet)
+  bool have_acceleration_ = false;
+  Eigen::VectorXd inv_mass_, vertex_mass_;  // 1 / (m_i + gas share), and m_i + gas share
+  double time_ = 0;
+  long steps_ = 0;
+  std::optional<PopEvent> pop_;
+  std::unique_ptr<DragAreaMethod> drag_;
+  double last_drag_area_ = 0;
+  int newton_iterations_ = 0, cg_iterations_ = 0;
+  double budget_ = 0, last_internal_ = 0;  // divergence detection (check)
+  Vertices X_prev_, V_prev_;  // the state before the substep (rollback), allocated once
+  Eigen::VectorXd lengths_, lengths_prev_;                 // edge lengths at the last check (and before)
+  EdgeSurvey survey_;
+  MembraneSurvey membrane_survey_;  // with a membrane: its energy and largest principal stretch
+  long steps_state_ = 0;          // counts changes of X_ (keys the fused evaluation)
+  int growth_run_ = 0;
+  // The explicit integrators' fused passes, in kChunks halves of edges, faces and vertices.
+  static constexpr int kChunks = 2;
+  int threads_ = 1;
+  Vertices chunk_force_[kChunks], chunk_grad_[kChunks];  // per half: springs (or membrane) + damping, ∇V
+  bool chunks_dirty_ = true;      // the chunk buffers hold data not consumed by a vertex pass
+  long fused_state_ = -1;         // steps_state_ the fused evaluation below belongs to
+  double fused_volume_ = 0;
+  Eigen::Vector3d fused_ref_ = Eigen::Vector3d::Zero();       // vertex centroid of X_
+  Eigen::Vector3d fused_centroid_ = Eigen::Vector3d::Zero();  // mass centroid of X_
+  Eigen::Vector3d fused_velocity_ = Eigen::Vector3d::Zero();  // mass-weighted mean velocity
+  double inv_mass_gas_ = -1;      // the gas mass inv_mass_ was computed for
+  bool fused_finite_ = true;      // the last fused substep's state is finite
+  double fused_internal_ = 0;     // its kinetic energy relative to the centroid, J
 };
 
 }  // namespace balloon

@@ -13,7 +13,7 @@
 ///
 /// This kernel is the one place a membrane law lives: the static solver's potential, the
 /// implicit objective and the explicit integrators' fused pass all call membrane_element
-/// (through membrane_pass). Past Gent's limit, or on a collapsed triangle, the element's energy
+/// (through the integrators' face pass). Past Gent's limit, or on a collapsed triangle, the element's energy
 /// is +inf and its gradient is not finite: Newton's line search backs off from such a point and
 /// an explicit step that reaches it stops as diverged.
 
@@ -89,25 +89,6 @@ double membrane_element(const MembraneMaterial& material, const MembraneRest& re
                         const TriangleCorners& x, TriangleGradient* gradient = nullptr,
                         TriangleHessian* hessian = nullptr, bool project = true,
                         double* largest_stretch = nullptr);
-
-/// What one pass over the membrane's faces says: its energy and the largest principal stretch
-/// of a triangle (popping watches it) and where.
-struct MembraneSurvey {
-  double energy = 0;
-  double max_stretch = 0;
-  int max_stretch_face = -1;
-};
-
-/// The faces [begin, end) of F (#F by 3) at X (#V by 3): adds `factor` times the gradient of
-/// Σ_f H0 A0 W to out (#V by 3; factor −1 gives the forces) and surveys them. The hot loop of
-/// every integrator with a membrane (ranges run on separate threads into separate buffers).
-MembraneSurvey membrane_pass(const MembraneMaterial& material, const std::vector<MembraneRest>& rest,
-                             const Faces& F, const Vertices& X, Eigen::Index begin, Eigen::Index end,
-                             double factor, Vertices& out);
-
-/// Combines the survey of a later range of faces into `into` (energies add; the earlier face
-/// keeps a tied maximum).
-void merge_survey(MembraneSurvey& into, const MembraneSurvey& later);
 
 /// The corners of face f of X (#V by 3) as a TriangleCorners.
 TriangleCorners face_corners(const Vertices& X, const Faces& F, Eigen::Index f);

@@ -11,7 +11,6 @@
 #include "balloon/physics/atmosphere.hpp"
 #include "balloon/physics/drag.hpp"
 #include "balloon/physics/envelope.hpp"
-#include "balloon/physics/forces.hpp"
 #include "balloon/physics/gas.hpp"
 
 namespace balloon {
@@ -125,20 +124,20 @@ class Simulation {
   double stability_limit() const;
 
   Diagnostics diagnostics() const;
-  double time() const { return time_; }
-  long steps() const { return steps_; }
-  const Vertices& positions() const { return X_; }
-  const Vertices& velocities() const { return Vel_; }
-  const EnvelopeModel& envelope() const { return env_; }
-  const Gas& gas() const { return gas_; }
-  const SimulationOptions& options() const { return opt_; }
-  bool popped() const { return pop_.has_value(); }
-  const std::optional<PopEvent>& pop_event() const { return pop_; }
+  double time() const;   ///< s
+  long steps() const;
+  const Vertices& positions() const;   ///< #V by 3, m
+  const Vertices& velocities() const;  ///< #V by 3, m/s
+  const EnvelopeModel& envelope() const;
+  const Gas& gas() const;
+  const SimulationOptions& options() const;
+  bool popped() const;
+  const std::optional<PopEvent>& pop_event() const;
   std::string drag_method() const;
-  long drag_requests() const { return drag_ ? drag_->requests() : 0; }
-  long drag_evaluations() const { return drag_ ? drag_->evaluations() : 0; }
-  int implicit_newton_iterations() const { return newton_iterations_; }
-  int implicit_cg_iterations() const { return cg_iterations_; }
+  long drag_requests() const;     ///< times the integrator asked for A⊥
+  long drag_evaluations() const;  ///< times it was really computed
+  int implicit_newton_iterations() const;  ///< Newton iterations of the last implicit step
+  int implicit_cg_iterations() const;      ///< CG products of the last implicit step
 
   /// True when the library was built with OpenMP, so `threads` > 1 really runs in parallel.
   static bool threads_available();
@@ -152,55 +151,8 @@ class Simulation {
   void set_moles(double moles);
 
  private:
-  void substep(double h);
-  void fused_substep(double h);                     // explicit, symplectic, Verlet
-  void fused_evaluate(const double* before, double* lengths);  // edge + face passes at X_, Vel_
-  void fused_prime();                               // vertex sums + evaluation at the current state
-  void check_state(double h, bool finite, double V, double internal);
-  Eigen::Vector3d whole_force(const Vertices& X, const Eigen::Vector3d& centroid, const Eigen::Vector3d& velocity,
-                              double volume);  // gravity, buoyancy, drag on the whole balloon, N
-  Eigen::Vector3d gravity_buoyancy(double air_density, double volume) const;  // N
-  void implicit_step(double h);
-  [[noreturn]] void diverge(double h, const std::string& why);
-  double ambient_pressure() const;
-  double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex
-  Eigen::Vector3d mass_centroid(const Vertices& X) const;
-
-  struct ImplicitWorkspace;
-  std::unique_ptr<ImplicitWorkspace> implicit_;  // the implicit step's caches and buffers
-  EnvelopeModel env_;
-  Gas gas_;
-  Environment envr_;
-  SimulationOptions opt_;
-  Vertices X_, Vel_, A_;    // positions, velocities, cached acceleration (Verlet)
-  bool have_acceleration_ = false;
-  Eigen::VectorXd inv_mass_, vertex_mass_;  // 1 / (m_i + gas share), and m_i + gas share
-  double time_ = 0;
-  long steps_ = 0;
-  std::optional<PopEvent> pop_;
-  std::unique_ptr<DragAreaMethod> drag_;
-  double last_drag_area_ = 0;
-  int newton_iterations_ = 0, cg_iterations_ = 0;
-  double budget_ = 0, last_internal_ = 0;  // divergence detection (check)
-  Vertices X_prev_, V_prev_;  // the state before the substep (rollback), allocated once
-  Eigen::VectorXd lengths_, lengths_prev_;                 // edge lengths at the last check (and before)
-  EdgeSurvey survey_;
-  MembraneSurvey membrane_survey_;  // with a membrane: its energy and largest principal stretch
-  long steps_state_ = 0;          // counts changes of X_ (keys the fused evaluation)
-  int growth_run_ = 0;
-  // The explicit integrators' fused passes, in kChunks halves of edges, faces and vertices.
-  static constexpr int kChunks = 2;
-  int threads_ = 1;
-  Vertices chunk_force_[kChunks], chunk_grad_[kChunks];  // per half: springs (or membrane) + damping, ∇V
-  bool chunks_dirty_ = true;      // the chunk buffers hold data not consumed by a vertex pass
-  long fused_state_ = -1;         // steps_state_ the fused evaluation below belongs to
-  double fused_volume_ = 0;
-  Eigen::Vector3d fused_ref_ = Eigen::Vector3d::Zero();       // vertex centroid of X_
-  Eigen::Vector3d fused_centroid_ = Eigen::Vector3d::Zero();  // mass centroid of X_
-  Eigen::Vector3d fused_velocity_ = Eigen::Vector3d::Zero();  // mass-weighted mean velocity
-  double inv_mass_gas_ = -1;      // the gas mass inv_mass_ was computed for
-  bool fused_finite_ = true;      // the last fused substep's state is finite
-  double fused_internal_ = 0;     // its kinetic energy relative to the centroid, J
+  class Impl;  // the state, the caches and the integrators' passes (src/physics/simulation_internal.hpp)
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace balloon
