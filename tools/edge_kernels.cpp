@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "balloon/geometry/icosphere.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 
 using namespace balloon;
 using Clock = std::chrono::steady_clock;

@@ -6,7 +6,7 @@
 
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "support/test_meshes.hpp"
 
 using namespace balloon;

@@ -10,7 +10,7 @@
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/physics/equilibrium.hpp"
-#include "balloon/physics/forces.hpp"
+#include "physics/forces.hpp"
 #include "balloon/physics/potential.hpp"
 
 #include "support/isolated.hpp"
