@@ -130,6 +130,25 @@ endif()
 # without a branch to the library call. Results are unchanged (sqrt is exact either way).
 target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS} -fno-math-errno)
 
+# --- balloon::balloon: the C++ library as one target (the four static libraries above) ----------
+add_library(balloon_lib INTERFACE)
+target_link_libraries(balloon_lib INTERFACE balloon_io balloon_physics balloon_geometry balloon_core)
+set_target_properties(balloon_lib PROPERTIES EXPORT_NAME balloon)
+add_library(balloon::balloon ALIAS balloon_lib)
+
+# --- balloon::balloon_c: the C interface as a shared library (include/balloon/balloon.h) ---------
+add_library(balloon_c SHARED src/c/balloon_c.cpp)
+target_include_directories(balloon_c PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(balloon_c PRIVATE balloon_io balloon_physics balloon_geometry balloon_core)
+target_compile_definitions(balloon_c PRIVATE BALLOON_C_BUILDING)
+target_compile_options(balloon_c PRIVATE ${BALLOON_WARNINGS})
+# Only the balloon_* functions are exported: the static libraries inside stay hidden.
+set_target_properties(balloon_c PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_link_options(balloon_c PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+add_library(balloon::balloon_c ALIAS balloon_c)
+
 # --- the balloon command -------------------------------------------------------------------------
 add_executable(balloon
   src/cli/main.cpp
@@ -166,6 +185,38 @@ if(BULLET_FOUND)
   target_link_libraries(balloon_bullet_peer PRIVATE balloon_physics balloon_geometry PkgConfig::BULLET)
 else()
   message(STATUS "Bullet not found: the balloon_bullet_peer benchmark is not built")
+endif()
+
+# --- install: headers, libraries, the command, the CMake package and balloon.pc ----------------
+if(BALLOON_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(BALLOON_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/balloon)
+  install(TARGETS balloon_core balloon_geometry balloon_physics balloon_io balloon_lib balloon_c
+    EXPORT balloonTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS balloon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/balloon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES ${PROJECT_BINARY_DIR}/include/balloon/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/balloon)
+  install(EXPORT balloonTargets NAMESPACE balloon:: DESTINATION ${BALLOON_CMAKE_DIR})
+  configure_package_config_file(cmake/balloonConfig.cmake.in ${PROJECT_BINARY_DIR}/balloonConfig.cmake
+    INSTALL_DESTINATION ${BALLOON_CMAKE_DIR})
+  # 0.2.x is compatible with 0.2 (SameMinorVersion while the major version is 0).
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/balloonConfigVersion.cmake
+    VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/balloonConfig.cmake ${PROJECT_BINARY_DIR}/balloonConfigVersion.cmake
+    DESTINATION ${BALLOON_CMAKE_DIR})
+  # pkg-config: the static libraries need their dependencies on the link line.
+  set(BALLOON_PC_OPENMP "")
+  if(OpenMP_CXX_FOUND)
+    set(BALLOON_PC_OPENMP "-fopenmp")
+  endif()
+  # The prefix relative to the .pc file, so `cmake --install --prefix P` anywhere stays valid.
+  file(RELATIVE_PATH BALLOON_PC_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+  configure_file(cmake/balloon.pc.in ${PROJECT_BINARY_DIR}/balloon.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/balloon.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 
 # --- tests -----------------------------------------------------------------------------------------

@@ -118,5 +118,14 @@ add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
   $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})
 
 # Each test case of each Catch2 binary is run by exactly one CTest entry, and no entry runs none.
+# The C interface from a C11 program, checked against the C++ API (cpp_reference.cpp links the
+# static libraries; the program reaches balloon only through libballoon_c otherwise).
+add_executable(c_api_test c/c_api_test.c c/cpp_reference.cpp)
+set_target_properties(c_api_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(c_api_test PRIVATE ${PROJECT_BINARY_DIR}/include)
+target_link_libraries(c_api_test PRIVATE balloon_c balloon_io balloon_physics balloon_geometry balloon_core m)
+target_compile_options(c_api_test PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic -Werror=implicit-function-declaration>)
+add_test(NAME c.api COMMAND c_api_test)
+
 add_test(NAME tests.coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_coverage.py
   ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})

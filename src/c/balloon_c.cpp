@@ -4,6 +4,7 @@
 #include "balloon/balloon.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstring>
 #include <deque>
 #include <exception>
