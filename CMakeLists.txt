@@ -191,12 +191,17 @@ endif()
 if(BALLOON_INSTALL)
   include(CMakePackageConfigHelpers)
   set(BALLOON_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/balloon)
-  install(TARGETS balloon_core balloon_geometry balloon_physics balloon_io balloon_lib balloon_c
+  install(TARGETS balloon_core balloon_geometry balloon_physics balloon_io balloon_lib
     EXPORT balloonTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  # The C library in an export set of its own: a C-only consumer needs none of the C++ dependencies.
+  install(TARGETS balloon_c
+    EXPORT balloon_cTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT balloon_cTargets NAMESPACE balloon:: DESTINATION ${BALLOON_CMAKE_DIR})
   install(TARGETS balloon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(DIRECTORY include/balloon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(FILES ${PROJECT_BINARY_DIR}/include/balloon/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/balloon)

@@ -127,5 +127,15 @@ target_link_libraries(c_api_test PRIVATE balloon_c balloon_io balloon_physics ba
 target_compile_options(c_api_test PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic -Werror=implicit-function-declaration>)
 add_test(NAME c.api COMMAND c_api_test)
 
+# The installed package as other programs use it: install once (a fixture), then a C++, a C, a
+# pkg-config and a Rust consumer built against the installed tree (tests/install/consumers_test.sh).
+set(BALLOON_CONSUMERS bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumers_test.sh)
+add_test(NAME install.package COMMAND ${BALLOON_CONSUMERS} install ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.package PROPERTIES FIXTURES_SETUP installed)
+foreach(consumer cpp c pkgconfig rust)
+  add_test(NAME install.${consumer}_consumer COMMAND ${BALLOON_CONSUMERS} ${consumer} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.${consumer}_consumer PROPERTIES FIXTURES_REQUIRED installed SKIP_RETURN_CODE 77)
+endforeach()
+
 add_test(NAME tests.coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_coverage.py
   ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})

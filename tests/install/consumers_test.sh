@@ -1,0 +1,145 @@
+#!/usr/bin/env bash
+# The installed package, used as other programs use it (issue 16). One mode per CTest entry:
+#   install    cmake --install into BUILD/install-test; the tree has what it should and no more
+#   cpp        examples/cpp built with find_package(balloon 0.2) against it; its numbers match the
+#              installed `balloon simulate` on the same scene; a wrong version is refused
+#   c          examples/c (C11, balloon::balloon_c) the same way
+#   pkgconfig  examples/cpp/rise.cpp built with `pkg-config --cflags --libs balloon` only
+#   rust       bindgen over the installed balloon.h, a Rust program linked to libballoon_c
+#              (skipped, exit 77, where bindgen or rustc is missing)
+# Usage: consumers_test.sh MODE BUILD_DIR SOURCE_DIR
+set -euo pipefail
+mode=$1 build=$(cd "$2" && pwd) src=$(cd "$3" && pwd)
+prefix="$build/install-test"
+work="$build/consumer-$mode"
+fail() { echo "FAIL ($mode): $*" >&2; exit 1; }
+
+# The scene every consumer runs: 200 symplectic steps of a level-2 balloon filling up.
+scene() {
+  cat > "$work/scene.json" <<'JSON'
+{"name": "consumer", "envelope": {"mesh": "icosphere:2"}, "gas": {"fill": {"overpressure": 150}},
+ "solver": {"integrator": "symplectic_euler", "dt": 1e-4, "duration": 0.02},
+ "output": {"series_every": 1}}
+JSON
+}
+
+# key's value in a `key value` listing
+value() { awk -v k="$2" '$1 == k {print $2}' "$1"; }
+
+# The installed command's state after the scene's 200 steps: the last row of its time series.
+cli_reference() {
+  "$prefix/bin/balloon" simulate "$work/scene.json" --out "$work/cli" > /dev/null
+  local row
+  row=$(tail -n 1 "$work/cli/timeseries.csv")
+  [ "$(head -n 1 "$work/cli/timeseries.csv" | cut -d, -f1,2,5,10)" = "t,volume,gauge,cz" ] || fail "timeseries columns changed"
+  ref_t=$(echo "$row" | cut -d, -f1) ref_volume=$(echo "$row" | cut -d, -f2)
+  ref_gauge=$(echo "$row" | cut -d, -f5) ref_cz=$(echo "$row" | cut -d, -f10)
+}
+
+# Compares a consumer's listing with the command's (both printed with %.9g of the same doubles).
+compare() {
+  local out=$1
+  [ "$(value "$out" version)" = "0.2.0" ] || fail "version $(value "$out" version)"
+  [ "$(value "$out" vertices)" = 162 ] || fail "vertices $(value "$out" vertices), expected 162"
+  [ "$(value "$out" steps)" = 200 ] || fail "steps $(value "$out" steps), expected 200"
+  for k in t volume gauge cz; do
+    local want="ref_$k"
+    [ "$(value "$out" $k)" = "${!want}" ] || fail "$k: consumer $(value "$out" $k), balloon simulate ${!want}"
+  done
+  echo "$mode: t ${ref_t} s, volume ${ref_volume} m³, gauge ${ref_gauge} Pa, cz ${ref_cz} m: same as balloon simulate"
+}
+
+configure() {  # configure SOURCE BUILD [cmake args]: a consumer project against the installed tree
+  local s=$1 b=$2
+  shift 2
+  cmake -S "$s" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" "$@"
+}
+
+[ -d "$prefix" ] || [ "$mode" = install ] || fail "no installed tree at $prefix (the install entry runs first)"
+rm -rf "$work"
+mkdir -p "$work"
+case "$mode" in
+  install)
+    rm -rf "$prefix"
+    cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+    for f in bin/balloon include/balloon/balloon.hpp include/balloon/balloon.h include/balloon/version.hpp \
+             include/balloon/physics/simulation.hpp lib/libballoon_core.a lib/libballoon_io.a lib/libballoon_c.so \
+             lib/cmake/balloon/balloonConfig.cmake lib/cmake/balloon/balloonConfigVersion.cmake \
+             lib/cmake/balloon/balloonTargets.cmake lib/pkgconfig/balloon.pc; do
+      [ -e "$prefix/$f" ] || fail "$f is not installed"
+    done
+    # Internal kernels stay out of the public headers, and the public headers need only Eigen
+    # and the standard library.
+    for f in forces.hpp membrane_pass.hpp simulation_internal.hpp implicit_objective.hpp; do
+      [ -z "$(find "$prefix/include" -name "$f")" ] || fail "internal header $f is installed"
+    done
+    bad=$(grep -rhoE '^#include <[^>]+>' "$prefix/include" | sort -u |
+          grep -vE '<(Eigen/[A-Za-z]+|[a-z_]+|stddef\.h|stdint\.h|balloon/[a-z_/]+\.(hpp|h))>' || true)
+    [ -z "$bad" ] || fail "public headers include $bad"
+    # Every public header is in the umbrella header.
+    for h in $(cd "$prefix/include" && find balloon -name '*.hpp' ! -name balloon.hpp | sort); do
+      grep -q "#include \"$h\"" "$prefix/include/balloon/balloon.hpp" || fail "balloon.hpp does not include $h"
+    done
+    # The C library exports the C interface and nothing else.
+    others=$(nm -D --defined-only "$prefix/lib/libballoon_c.so" | awk '$2 == "T" && $3 !~ /^balloon_/ {print $3}')
+    [ -z "$others" ] || fail "libballoon_c.so exports $others"
+    echo "install: $(find "$prefix" -type f | wc -l) files, $(nm -D --defined-only "$prefix/lib/libballoon_c.so" | awk '$2 == "T"' | wc -l) C functions exported"
+    ;;
+  cpp)
+    scene
+    cli_reference
+    configure "$src/examples/cpp" "$work/build" > "$work/configure.log" || { cat "$work/configure.log"; fail "configure"; }
+    cmake --build "$work/build" > "$work/build.log" || { cat "$work/build.log"; fail "build"; }
+    "$work/build/rise" "$work/scene.json" 200 > "$work/out.txt"
+    compare "$work/out.txt"
+    # The version file: 0.2 is found, 0.3 and 0.1 are not (0.x minor versions are not compatible).
+    mkdir -p "$work/version"
+    for v in 0.3 0.1; do
+      printf 'cmake_minimum_required(VERSION 3.22)\nproject(v LANGUAGES CXX)\nfind_package(balloon %s CONFIG REQUIRED)\n' "$v" \
+        > "$work/version/CMakeLists.txt"
+      if configure "$work/version" "$work/version/b$v" > "$work/version/$v.log" 2>&1; then
+        fail "find_package(balloon $v) accepted version 0.2.0"
+      fi
+      grep -q 'balloonConfig.cmake, version: 0.2.0' "$work/version/$v.log" || fail "find_package(balloon $v) failed for another reason"
+    done
+    ;;
+  c)
+    scene
+    cli_reference
+    configure "$src/examples/c" "$work/build" > "$work/configure.log" || { cat "$work/configure.log"; fail "configure"; }
+    cmake --build "$work/build" > "$work/build.log" || { cat "$work/build.log"; fail "build"; }
+    "$work/build/rise_c" "$work/scene.json" 200 > "$work/out.txt"
+    compare "$work/out.txt"
+    ;;
+  pkgconfig)
+    scene
+    cli_reference
+    flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs balloon)
+    # shellcheck disable=SC2086
+    c++ -std=c++17 -O1 "$src/examples/cpp/rise.cpp" -o "$work/rise" $flags
+    "$work/rise" "$work/scene.json" 200 > "$work/out.txt"
+    compare "$work/out.txt"
+    ;;
+  rust)
+    bindgen=$(command -v bindgen || true)
+    rustc=$(command -v rustc || ls "$HOME"/.cargo/bin/rustc 2>/dev/null || true)
+    if [ -z "$bindgen" ] || [ -z "$rustc" ]; then
+      echo "SKIPPED: needs bindgen (Debian's bindgen) and rustc; found bindgen='$bindgen' rustc='$rustc'"
+      exit 77
+    fi
+    scene
+    cli_reference
+    # bindgen-clean: the header binds with no warnings.
+    "$bindgen" "$prefix/include/balloon/balloon.h" --allowlist-function 'balloon_.*' --allowlist-type 'balloon_.*' \
+      --allowlist-var 'BALLOON_.*' --size_t-is-usize -o "$work/balloon_sys.rs" 2> "$work/bindgen.log" || { cat "$work/bindgen.log"; fail "bindgen"; }
+    [ ! -s "$work/bindgen.log" ] || { cat "$work/bindgen.log"; fail "bindgen warned"; }
+    grep -q 'pub fn balloon_sim_create_json' "$work/balloon_sys.rs" || fail "no balloon_sim_create_json in the bindings"
+    cp "$src/examples/rust/rise.rs" "$work/rise.rs"
+    "$rustc" --edition 2021 -O "$work/rise.rs" -o "$work/rise_rs" -L "$prefix/lib" -l balloon_c \
+      -C link-arg=-Wl,-rpath,"$prefix/lib" 2> "$work/rustc.log" ||
+      { cat "$work/rustc.log"; fail "rustc"; }
+    (cd "$work" && ./rise_rs scene.json 200) > "$work/out.txt"
+    compare "$work/out.txt"
+    ;;
+  *) fail "unknown mode" ;;
+esac
