@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The inflation chart of the README (docs/figures/inflation_curves.png): `balloon equilibrium
+# The inflation chart of docs/cli.md (docs/figures/inflation_curves.png): `balloon equilibrium
 # --sweep-fill` on the three scenes/*_inflation.json (icosphere level 4, R0 0.15 m, H0 0.2 mm:
 # neo-Hookean mu 400 kPa, Mooney-Rivlin c2/c1 = 0.1 with the same small-strain mu = 2 (c1 + c2),
 # and the latex preset, Gent mu 401.2 kPa, Jm 172.7), gauge pressure against stretch, with the

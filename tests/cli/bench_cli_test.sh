@@ -16,7 +16,7 @@ check png_signature bash -c "head -c 8 '$tmp/b/stability.png' | od -An -tx1 | gr
 check symplectic_limit_matches_estimate awk -F, '$2 == "symplectic_euler" { found = 1; if ($5 < 0.8 || $5 > 1.25) bad = 1 } END { exit !(found && !bad) }' "$tmp/b/stability.csv"
 check explicit_euler_below_symplectic awk -F, '$2 == "explicit_euler" { e = $5 } $2 == "symplectic_euler" { s = $5 } END { exit !(e < 0.5 * s) }' "$tmp/b/stability.csv"
 check implicit_converges awk -F, '$2 == "implicit_euler" && $7 == "ok" { n++; if ($6 > 1e-6) bad = 1 } END { exit !(n > 0 && !bad) }' "$tmp/b/integrators_inflation.csv"
-# Where methods fail: each case's outcome is the physics the README states, not a number copied.
+# Where methods fail: each case's outcome is the physics docs/study.md states, not a number copied.
 check failures_runs quiet "$balloon" bench failures --out "$tmp/f"
 row() { grep -F "$1" "$tmp/f/failures.csv" | grep -F ",$2,"; }
 check explicit_euler_undamped_fails bash -c "$(declare -f row); tmp='$tmp'; row 'undamped' explicit_euler | grep -Eq ',(popped|diverged),'"

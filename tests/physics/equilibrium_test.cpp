@@ -53,7 +53,7 @@ TEST_CASE("Static equilibrium matches SPEC's independent fixtures on level 2", "
   }
 }
 
-// Measured (see README, "Static equilibrium"): the icosphere is close to, not equal to, the ideal
+// Measured (see docs/model.md, "Static equilibrium"): the icosphere is close to, not equal to, the ideal
 // lattice. Level 2 stays within 2%; levels 3..5 within 0.5% from λ ≈ 1.25 up, but at λ ≈ 1.10 the
 // finer icospheres sit 0.66% (level 4) and 0.79% (level 5) below the law — with |∇U| ≤ 1e-9 of the
 // force scale and SPEC's level-2 fixtures matched to four digits, that gap is the mesh, not the

@@ -499,7 +499,7 @@ TEST_CASE("Drag far stiffer than dt: implicit Euler follows backward Euler's dra
 }
 
 TEST_CASE("Implicit Euler is first order on the rising, drifting balloon: the error halves with dt", "[physics][dynamics][implicit][order]") {
-  // The study's rising scene (balloon bench integrators, README) on level 2: party balloon
+  // The study's rising scene (balloon bench integrators, docs/study.md) on level 2: party balloon
   // k = 300 N/m, 4 g, fill 1.02 x ambient, gravity, buoyancy, drag, wind 2 m/s, 0.5 s. The order
   // needs no reference: for a method of order p, x(dt) − x(dt/2) shrinks by 2^p per halving,
   // and for p = 1 the error of x(dt) is about C dt with C = 2 |x(dt) − x(dt/2)| / dt.
@@ -532,7 +532,7 @@ TEST_CASE("Implicit Euler is first order on the rising, drifting balloon: the er
     d.push_back((x[i] - x[i + 1]).norm());
     const double C = 2.0 * d.back() / dts[i];
     INFO("dt " << dts[i] << ": |x(dt) - x(dt/2)| " << d.back() << " m, so C = " << C << " m/s");
-    CHECK(C > 0.2);  // measured 0.248 to 0.251 m/s (README)
+    CHECK(C > 0.2);  // measured 0.248 to 0.251 m/s (docs/model.md)
     CHECK(C < 0.3);
   }
   for (size_t i = 1; i < d.size(); ++i) {
