@@ -5,6 +5,7 @@
 #              installed `balloon simulate` on the same scene; a wrong version is refused
 #   c          examples/c (C11, balloon::balloon_c) the same way
 #   pkgconfig  examples/cpp/rise.cpp built with `pkg-config --cflags --libs balloon` only
+#   readme     the README's C++ and C snippets, built against it and run from the source folder
 #   rust       bindgen over the installed balloon.h, a Rust program linked to libballoon_c
 #              (skipped, exit 77, where bindgen or rustc is missing)
 # Usage: consumers_test.sh MODE BUILD_DIR SOURCE_DIR
@@ -119,6 +120,34 @@ case "$mode" in
     c++ -std=c++17 -O1 "$src/examples/cpp/rise.cpp" -o "$work/rise" $flags
     "$work/rise" "$work/scene.json" 200 > "$work/out.txt"
     compare "$work/out.txt"
+    ;;
+  readme)
+    # snippet LANG: the ```LANG block between <!-- snippet: NAME --> and <!-- /snippet --> in README.md
+    snippet() {
+      /usr/bin/python3 - "$src/README.md" "$1" "$2" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+block = re.search(r"<!-- snippet: %s -->(.*?)<!-- /snippet -->" % sys.argv[2], text, re.S)
+code = re.search(r"```%s\n(.*?)```" % sys.argv[3], block.group(1), re.S)
+sys.stdout.write(code.group(1))
+PY
+    }
+    mkdir -p "$work/cpp" "$work/c"
+    { printf 'cmake_minimum_required(VERSION 3.22)\nproject(readme LANGUAGES CXX)\nset(CMAKE_CXX_STANDARD 17)\n'
+      printf 'add_executable(app main.cpp)\n'; snippet cpp cmake; } > "$work/cpp/CMakeLists.txt"
+    snippet cpp cpp > "$work/cpp/main.cpp"
+    { printf 'cmake_minimum_required(VERSION 3.22)\nproject(readme LANGUAGES C)\nadd_executable(app main.c)\n'
+      printf 'target_link_libraries(app PRIVATE balloon::balloon_c)\nfind_package(balloon 0.2 CONFIG REQUIRED)\n'; } \
+      > "$work/c/CMakeLists.txt"
+    snippet c c > "$work/c/main.c"
+    for lang in cpp c; do
+      configure "$work/$lang" "$work/$lang/build" > "$work/$lang/configure.log" || { cat "$work/$lang/configure.log"; fail "configure $lang"; }
+      cmake --build "$work/$lang/build" > "$work/$lang/build.log" || { cat "$work/$lang/build.log"; fail "build $lang"; }
+      (cd "$src" && "$work/$lang/build/app") > "$work/$lang/out.txt" || fail "the $lang snippet exited $?"
+      cat "$work/$lang/out.txt"
+      # 500 steps of the party balloon's 2 ms: t = 1 s, before it pops (3.18 s).
+      grep -qE '^t 1\.000 s, volume 0\.[0-9]{5} m\^3' "$work/$lang/out.txt" || fail "the $lang snippet printed something else"
+    done
     ;;
   rust)
     bindgen=$(command -v bindgen || true)
