@@ -6,7 +6,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BALLOON_ASAN_DIR:-$root/build-asan}"
 export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DBALLOON_SANITIZE=ON >/dev/null
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="-O1 -g" -DBALLOON_SANITIZE=ON -DBALLOON_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$build" --parallel "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1:suppressions=$root/tools/asan.supp"
 export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp"
@@ -19,4 +19,8 @@ cd "$build"
 # chooses ..." takes the model-selection code through the sanitizers here.
 echo "test-sanitizers: excluding 'Memory stays bounded' (ASan's quarantine grows the resident set by design)"
 echo "test-sanitizers: excluding 'The model chosen for a tolerance meets it' (long runs; the normal build runs them)"
-ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "Memory stays bounded|The model chosen for a tolerance meets it"
+# The installed-package consumers (install.*) build other projects, with their own flags, against
+# the instrumented libraries, and the Python module would need the sanitizer runtime preloaded into
+# /usr/bin/python3: the normal build runs both. The C interface is sanitized here (c.api).
+echo "test-sanitizers: excluding install.* (consumer projects) and not building the Python module"
+ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "Memory stays bounded|The model chosen for a tolerance meets it|^install\\."

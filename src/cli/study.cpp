@@ -110,7 +110,7 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
     // (a) damped inflation to the static equilibrium, from the equilibrium shape shrunk by 3%
     // (the membrane already in tension: starting from the slack rest shape under a sudden
     // overpressure excites the zero-tension wrinkling instability, which every explicit
-    // integrator resolves into a pop; see README).
+    // integrator resolves into a pop; see docs/study.md).
     const Gas gas = fill(env, 1.3);
     const EquilibriumResult eq = solve_equilibrium(env, gas, kAmbient);
     Vertices shrunk = eq.X;

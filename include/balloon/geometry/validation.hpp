@@ -96,7 +96,7 @@ struct ValidationOptions {
   /// report's self_intersecting_pairs is -1 and no SelfIntersections defect can be reported.
   bool self_intersections = true;
   /// How to run it: CGAL's sequential variant, or its TBB-parallel one. Measured on 2 cores
-  /// (README), the parallel variant is ~10% slower at 82k faces, so Auto picks it only on
+  /// (docs/import.md), the parallel variant is ~10% slower at 82k faces, so Auto picks it only on
   /// machines with 4 or more hardware threads.
   enum class Threads { Auto, Sequential, Parallel } threads = Threads::Auto;
 };
