@@ -90,6 +90,8 @@ add_library(balloon_io STATIC
   src/io/world_runner.cpp
   src/io/model_selection.cpp
   src/io/render.cpp
+  src/io/check_report.cpp
+  src/io/equilibrium_report.cpp
 )
 target_include_directories(balloon_io PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon_io PUBLIC balloon_physics balloon_geometry PRIVATE assimp::assimp nlohmann_json::nlohmann_json embree PNG::PNG)
@@ -157,6 +159,9 @@ if(BULLET_FOUND)
 else()
   message(STATUS "Bullet not found: the balloon_bullet_peer benchmark is not built")
 endif()
+
+# --- the Python module (issue 16): src/python/CMakeLists.txt, option BALLOON_BUILD_PYTHON ------
+add_subdirectory(src/python)
 
 # --- tests -----------------------------------------------------------------------------------------
 if(BALLOON_BUILD_TESTS)

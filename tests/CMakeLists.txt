@@ -117,6 +117,11 @@ add_test(NAME tools.edge_kernels COMMAND balloon_edge_kernels 3)  # the alternat
 add_test(NAME tools.meshes_reproducible COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/meshes_reproducible_test.sh
   $<TARGET_FILE:balloon_make_meshes> ${PROJECT_SOURCE_DIR})
 
+# The Python module (src/python, BALLOON_BUILD_PYTHON): its pytest files, one entry each.
+if(TARGET balloon_python)
+  add_subdirectory(python)
+endif()
+
 # Each test case of each Catch2 binary is run by exactly one CTest entry, and no entry runs none.
 add_test(NAME tests.coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_coverage.py
   ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})

@@ -2,19 +2,16 @@
 
 #include <CLI/CLI.hpp>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "balloon/errors.hpp"
-#include "balloon/geometry/icosphere.hpp"
-#include "balloon/geometry/measures.hpp"
-#include "balloon/geometry/reference_measures.hpp"
-#include "balloon/geometry/validation.hpp"
+#include "balloon/io/check_report.hpp"
 #include "balloon/io/import.hpp"
 #include "cli/commands.hpp"
 
@@ -36,28 +33,6 @@ struct CheckArgs {
   long max_faces = 20'000'000;
 };
 
-nlohmann::json counts_json(const ValidationReport& report) {
-  nlohmann::json counts;
-  counts["vertices"] = report.vertices;
-  counts["faces"] = report.faces;
-  counts["edges"] = report.edges;
-  counts["components"] = report.components;
-  counts["non_triangle_faces"] = report.non_triangle_faces;
-  counts["duplicate_vertices"] = report.duplicate_vertices;
-  counts["unused_vertices"] = report.unused_vertices;
-  counts["degenerate_faces"] = report.degenerate_faces;
-  counts["boundary_edges"] = report.boundary_edges;
-  counts["non_manifold_edges"] = report.non_manifold_edges;
-  counts["non_manifold_vertices"] = report.non_manifold_vertices;
-  counts["orientation_conflicts"] = report.orientation_conflicts;
-  counts["inward_components"] = report.inward_components;
-  // null, not -1, where the self-intersection test did not run.
-  counts["self_intersecting_pairs"] = report.self_intersections_checked()
-                                          ? nlohmann::json(report.self_intersecting_pairs)
-                                          : nlohmann::json(nullptr);
-  return counts;
-}
-
 double rel_diff(double a, double b) {
   const double scale = std::max(std::abs(a), std::abs(b));
   return scale == 0.0 ? 0.0 : std::abs(a - b) / scale;
@@ -65,123 +40,37 @@ double rel_diff(double a, double b) {
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
-/// The one-line verdict: never claims the full check when self-intersections were skipped.
-std::string verdict_line(const ValidationReport& report) {
-  const char* unchecked = report.self_intersections_checked() ? "" : "self-intersections not checked";
-  if (report.is_valid_envelope())
-    return report.self_intersections_checked() ? "valid envelope"
-                                               : std::string("valid envelope (") + unchecked + ")";
-  std::string s = "NOT a valid envelope (" + std::to_string(report.defects.size()) + " defect kinds";
-  if (!report.self_intersections_checked()) s += std::string("; ") + unchecked;
-  return s + ")";
-}
-
 int run_check(const CheckArgs& args) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const int level = icosphere_spec_level(args.mesh);
-  Vertices V;
-  Faces F;
-  ImportReport import_report;
-  const bool from_file = level < 0;
-  if (!from_file) {
-    const TriMesh ico = icosphere(level, args.radius);
-    V = ico.V();
-    F = ico.F();
-  } else {
-    ImportOptions opt;
-    opt.weld = !args.no_weld;
-    opt.weld_tolerance = args.weld_tolerance;
-    opt.keep_largest = args.keep_largest;
-    opt.limits.max_faces = args.max_faces;
-    opt.self_intersections = false;  // run below, timed on its own
-    for (const std::string& r : args.repairs) {
-      if (r == "degenerate") opt.remove_degenerate = true;
-      else if (r == "stitch") opt.stitch = true;
-      else if (r == "all") opt.remove_degenerate = opt.stitch = true;
-      else throw InvalidInput("--repair takes degenerate, stitch or all, not '" + printable(r, 40) + "'");
-    }
-    opt.reader = args.reader == "native" ? MeshReader::Native
-                 : args.reader == "assimp" ? MeshReader::Assimp
-                                           : MeshReader::Auto;
-    ImportResult imported = import_mesh(args.mesh, opt);
-    V = std::move(imported.V);
-    F = std::move(imported.F);
-    import_report = std::move(imported.report);
+  CheckOptions opt;
+  opt.radius = args.radius;
+  opt.weld = !args.no_weld;
+  opt.weld_tolerance = args.weld_tolerance;
+  opt.repairs = args.repairs;
+  opt.keep_largest = args.keep_largest;
+  opt.max_faces = args.max_faces;
+  opt.reader = args.reader == "native" ? MeshReader::Native
+               : args.reader == "assimp" ? MeshReader::Assimp
+                                         : MeshReader::Auto;
+  opt.self_intersections = !args.no_self_intersections;
+  if (args.sequential) opt.threads = ValidationOptions::Threads::Sequential;
+  if (args.parallel) opt.threads = ValidationOptions::Threads::Parallel;
+  const CheckResult result = check_mesh(args.mesh, opt);
+  if (args.json) {
+    std::cout << check_report_json(result) << "\n";
+    return result.valid() ? kOk : kInvalidMesh;
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  ValidationOptions vopt;
-  vopt.self_intersections = !args.no_self_intersections;
-  if (args.sequential) vopt.threads = ValidationOptions::Threads::Sequential;
-  if (args.parallel) vopt.threads = ValidationOptions::Threads::Parallel;
-  const ValidationReport report = validate(V, F, vopt);
-  const auto t2 = std::chrono::steady_clock::now();
-  const MeshMeasures ours = measure(V, F);
-  const auto t3 = std::chrono::steady_clock::now();
-  const bool can_reference = report.closed && report.consistently_oriented && report.manifold;
-  ReferenceMeasures ref;
-  if (can_reference) ref = cgal_reference_measures(V, F, /*exact=*/true);
-  const auto t4 = std::chrono::steady_clock::now();
-  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
 
+  const ValidationReport& report = result.report;
+  const ImportReport& import_report = result.import;
+  const MeshMeasures& ours = result.measures;
+  const ReferenceMeasures& ref = result.reference;
+  const bool from_file = result.from_file;
+  const bool can_reference = result.has_reference;
   const double pi = 3.14159265358979323846;
   const double r = args.radius;
   const double sphere_volume = 4.0 / 3.0 * pi * r * r * r;
   const double sphere_area = 4.0 * pi * r * r;
   const double closure = ours.area_vector.norm() / std::max(ours.area, 1e-300);
-
-  if (args.json) {
-    nlohmann::json j;
-    j["mesh"] = args.mesh;
-    // "valid": no defect among the checks that ran; "self_intersections_checked" says whether
-    // those included CGAL's self-intersection test (false with --no-self-intersections).
-    j["valid"] = report.is_valid_envelope();
-    j["self_intersections_checked"] = report.self_intersections_checked();
-    j["verdict"] = verdict_line(report);
-    j["vertices"] = report.vertices;
-    j["faces"] = report.faces;
-    j["edges"] = report.edges;
-    j["components"] = report.components;
-    j["genus"] = report.genus;
-    j["closed"] = report.closed;
-    j["manifold"] = report.manifold;
-    j["consistently_oriented"] = report.consistently_oriented;
-    j["outward"] = report.outward;
-    j["mode"] = report.mode;
-    j["counts"] = counts_json(report);
-    j["defects"] = nlohmann::json::array();
-    for (const Defect& d : report.defects)
-      j["defects"].push_back({{"kind", defect_key(d.kind)}, {"count", d.count}, {"message", d.message}});
-    j["measures"] = {{"volume", ours.volume},
-                     {"area", ours.area},
-                     {"centroid", {ours.centroid.x(), ours.centroid.y(), ours.centroid.z()}},
-                     {"area_vector_norm", ours.area_vector.norm()}};
-    if (can_reference)
-      j["cgal"] = {{"volume", ref.volume}, {"area", ref.area}, {"exact_volume", ref.exact_volume}};
-    if (from_file) {
-      nlohmann::json steps = nlohmann::json::array();
-      for (const ImportStep& st : import_report.steps)
-        steps.push_back({{"step", st.name}, {"count", st.count}, {"detail", st.detail}});
-      j["import"] = {{"format", import_report.format},
-                     {"reader", import_report.reader},
-                     {"file_vertices", import_report.file_vertices},
-                     {"file_polygons", import_report.file_polygons},
-                     {"non_triangle_polygons", import_report.non_triangle_polygons},
-                     {"parts", import_report.parts},
-                     {"steps", steps},
-                     {"as_stored", counts_json(import_report.as_stored)},
-                     {"welded", counts_json(import_report.welded)}};
-    } else {
-      j["sphere"] = {{"radius", r},
-                   {"volume", sphere_volume},
-                   {"area", sphere_area},
-                   {"volume_error", (ours.volume - sphere_volume) / sphere_volume},
-                   {"area_error", (ours.area - sphere_area) / sphere_area}};
-    }
-    j["seconds"] = {{"load", secs(t0, t1)}, {"validate", secs(t1, t2)},
-                    {"measure", secs(t2, t3)}, {"cgal_reference", secs(t3, t4)}};
-    std::cout << j.dump(2, ' ', true, nlohmann::json::error_handler_t::replace) << "\n";  // ASCII: safe on a terminal
-    return report.is_valid_envelope() ? kOk : kInvalidMesh;
-  }
 
   if (from_file) {
     std::printf("envelope   %s (%s, read by %s): %ld vertices, %ld polygons", printable(args.mesh).c_str(),
@@ -205,9 +94,9 @@ int run_check(const CheckArgs& args) {
               yes_no(report.consistently_oriented).c_str(), yes_no(report.outward).c_str(),
               pairs.c_str(), report.degenerate_faces);
   if (report.is_valid_envelope()) {
-    std::printf("verdict    %s\n", verdict_line(report).c_str());
+    std::printf("verdict    %s\n", check_verdict(report).c_str());
   } else {
-    std::printf("verdict    %s:\n", verdict_line(report).c_str());
+    std::printf("verdict    %s:\n", check_verdict(report).c_str());
     for (const Defect& d : report.defects) std::printf("  - %s\n", d.message.c_str());
     if (from_file)
       for (const Defect& d : report.defects)
@@ -231,7 +120,7 @@ int run_check(const CheckArgs& args) {
     std::printf("\nagainst the sphere of radius %g: volume error %+.3e, area error %+.3e\n", r,
                 (ours.volume - sphere_volume) / sphere_volume, (ours.area - sphere_area) / sphere_area);
   std::printf("time       load %.3f s, validate %.3f s, measure %.6f s, CGAL reference %.3f s\n",
-              secs(t0, t1), secs(t1, t2), secs(t2, t3), secs(t3, t4));
+              result.load_seconds, result.validate_seconds, result.measure_seconds, result.reference_seconds);
   return report.is_valid_envelope() ? kOk : kInvalidMesh;
 }
 

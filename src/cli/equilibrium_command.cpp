@@ -10,13 +10,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
+#include "balloon/io/equilibrium_report.hpp"
 #include "balloon/io/export.hpp"
 #include "balloon/io/runner.hpp"
 #include "balloon/io/scene.hpp"
@@ -27,7 +27,6 @@ namespace balloon::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -92,49 +91,7 @@ Sweep parse_sweep(const std::string& text) {
   return sw;
 }
 
-/// The thin-sphere law of the scene's material at rest radius R0 and stretch λ, Pa: the ideal
-/// lattice 2√3 k (λ − 1)/(R0 λ²) for springs (k = (√3/2) E h for young_modulus springs), the
-/// membrane's H0 W'(λ)/(R0 λ²) otherwise (sphere_gauge). NaN where the law is not defined.
-/// The springs' k of the ideal lattice: k itself, or (√3/2) E h for young_modulus springs.
-double lattice_k(const Material& m) {
-  return m.kind == Material::Kind::UniformK ? m.k : std::sqrt(3.0) / 2.0 * m.young * m.thickness;
-}
-
-double analytic_gauge(const Material& m, double R0, double stretch) {
-  switch (m.kind) {
-    case Material::Kind::UniformK:
-    case Material::Kind::Modulus:
-      return 2.0 * std::sqrt(3.0) * lattice_k(m) * (stretch - 1.0) / (R0 * stretch * stretch);
-    case Material::Kind::Hyperelastic: {
-      if (stretch >= gent_limit_stretch(m.hyperelastic)) return std::nan("");
-      return sphere_gauge(m.hyperelastic, R0, stretch);
-    }
-  }
-  return std::nan("");
-}
-
-json material_json(const Material& m) {
-  switch (m.kind) {
-    case Material::Kind::UniformK:
-      return {{"model", "springs"}, {"k", m.k}};
-    case Material::Kind::Modulus:
-      return {{"model", "springs"}, {"young_modulus", m.young}, {"thickness", m.thickness},
-              {"k", lattice_k(m)}};
-    case Material::Kind::Hyperelastic: {
-      const MembraneMaterial& h = m.hyperelastic;
-      json j = {{"model", membrane_law_name(h.law)}, {"thickness", h.thickness}};
-      if (h.law == MembraneLaw::MooneyRivlin) {
-        j["c1"] = h.c1;
-        j["c2"] = h.c2;
-      } else {
-        j["shear_modulus"] = h.shear_modulus;
-      }
-      if (h.law == MembraneLaw::Gent) j["jm"] = h.jm;
-      return j;
-    }
-  }
-  return {};
-}
+double analytic_gauge(const Material& m, double R0, double stretch) { return thin_sphere_gauge(m, R0, stretch); }
 
 std::string material_text(const Material& m) {
   switch (m.kind) {
@@ -157,33 +114,10 @@ std::string material_text(const Material& m) {
   return "";
 }
 
-/// Everything the solves share: the scene, its envelope, the air, the analytic law's R0.
-struct Setup {
-  Scene scene;
-  EnvelopeModel env;
-  double ambient = 0;
-  double rest_radius = 0;
-  bool rest_radius_exact = false;  ///< the icosphere's radius (else the equal-volume radius)
-  const char* fill_unit = "Pa";
-  const char* fill_key = "gas.fill.overpressure";
-};
+using Setup = EquilibriumSetup;
 
 Setup make_setup(const EquilibriumArgs& args) {
-  Setup s;
-  s.scene = args.scene.empty() ? default_scene() : load_scene(args.scene);
-  if (!s.scene.bodies.empty())
-    throw InvalidInput(printable(args.scene) + ": 'bodies': balloon equilibrium solves one envelope and its gas; give a "
-                       "one-body scene (top-level envelope, material and gas)");
-  s.env = scene_envelope(s.scene, scene_mesh(s.scene));
-  (void)scene_gas(s.scene, s.env);  // validates the fill and the start altitude (exit 2 before anything is written)
-  s.ambient = s.scene.environment.ambient.at(s.scene.position.z()).pressure;
-  s.rest_radius_exact = icosphere_spec_level(s.scene.mesh) >= 0 && s.scene.subdivide == 0;
-  s.rest_radius = s.rest_radius_exact ? s.scene.radius : std::cbrt(3.0 * s.env.rest_volume / (4.0 * kPi));
-  if (s.scene.fill == Scene::Fill::Moles) {
-    s.fill_unit = "mol";
-    s.fill_key = "gas.fill.moles";
-  }
-  return s;
+  return equilibrium_setup(args.scene.empty() ? default_scene() : load_scene(args.scene), args.scene);
 }
 
 void make_out_dir(const std::string& dir) {
@@ -192,26 +126,6 @@ void make_out_dir(const std::string& dir) {
   if (ec || !fs::is_directory(dir))
     throw IoError(printable(dir) + ": cannot create the output directory (" + (ec ? ec.message() : "not a directory") +
                   "); choose another --out");
-}
-
-json state_json(const Setup& s, const Gas& gas, const EquilibriumResult& r) {
-  json j;
-  j["volume"] = r.volume;
-  j["rest_volume"] = s.env.rest_volume;
-  j["stretch"] = r.stretch;
-  j["gauge"] = r.gauge;
-  j["pressure"] = r.pressure;
-  j["max_stretch"] = r.max_stretch;
-  j["converged"] = r.converged;
-  j["iterations"] = r.iterations;
-  j["moles"] = gas.moles;
-  j["ambient_pressure"] = s.ambient;
-  j["analytic_gauge"] = analytic_gauge(s.scene.material, s.rest_radius, r.stretch);
-  j["rest_radius"] = s.rest_radius;
-  j["rest_radius_from"] = s.rest_radius_exact ? "icosphere" : "equal_volume (approximate)";
-  j["gradient_norm"] = r.gradient_norm;
-  j["force_scale"] = r.force_scale;
-  return j;
 }
 
 std::string shell_quote(const std::string& s) {
@@ -227,34 +141,21 @@ std::string gnuplot_string(const std::string& s) {  // a single-quoted gnuplot s
 }
 
 int run_single(const EquilibriumArgs& args) {
-  const Setup s = make_setup(args);
-  const Gas gas = scene_gas(s.scene, s.env);
-  const EquilibriumResult r = solve_equilibrium(s.env, gas, s.ambient);  // SolverDiverged: nothing written
+  SceneEquilibrium st = solve_scene_equilibrium(args.scene.empty() ? default_scene() : load_scene(args.scene), args.scene);
+  const Setup& s = st.setup;
+  const Gas& gas = st.gas;
+  const EquilibriumResult& r = st.result;  // SolverDiverged above: nothing written
   make_out_dir(args.out);
-
-  const fs::path mesh_path =
-      fs::path(args.out) / (s.scene.frame_format == MeshFormat::Obj ? "equilibrium.obj" : "equilibrium.ply");
-  const Eigen::VectorXd strain = vertex_strains(s.env, r.X);
-  ExportOptions eo;
-  eo.format = s.scene.frame_format;
-  eo.vertex_strain = &strain;
-  eo.normals = true;
-  eo.comment = "balloon equilibrium: stretch " + num(r.stretch) + ", gauge " + num(r.gauge) + " Pa";
-  write_mesh(mesh_path.string(), r.X, s.env.rest.F(), eo);
-
-  json j = state_json(s, gas, r);
-  j["scene"] = s.scene.name;
-  j["mesh"] = s.scene.mesh;
-  j["vertices"] = s.env.rest.num_vertices();
-  j["material"] = material_json(s.scene.material);
-  j["output"] = mesh_path.string();
-  write_file_atomically((fs::path(args.out) / "equilibrium.json").string(), j.dump(2, ' ', true) + "\n");
+  write_equilibrium_mesh(st, args.out);
+  const fs::path mesh_path = st.output;
+  const std::string text = equilibrium_json(st);
+  write_file_atomically((fs::path(args.out) / "equilibrium.json").string(), text + "\n");
 
   if (args.json) {
-    std::cout << j.dump(2, ' ', true) << "\n";
+    std::cout << text << "\n";
     return kOk;
   }
-  const double analytic = j["analytic_gauge"].get<double>();
+  const double analytic = analytic_gauge(s.scene.material, s.rest_radius, r.stretch);
   std::printf("scene       %s\n", printable(s.scene.name, 80).c_str());
   std::printf("envelope    %s: %ld vertices, %ld faces; %s\n", printable(s.scene.mesh, 80).c_str(),
               static_cast<long>(s.env.rest.num_vertices()), static_cast<long>(s.env.rest.num_faces()),
@@ -273,19 +174,14 @@ int run_single(const EquilibriumArgs& args) {
   return kOk;
 }
 
-struct Point {
-  double fill = 0, moles = 0;
-  bool converged = false;
-  EquilibriumResult r;
-  std::string why;
-};
+using Point = EquilibriumPoint;
 
 /// curve.gp beside curve.csv, then curve.png through a temporary name (gnuplot writes it, the
 /// rename puts it in place whole). Throws IoError if gnuplot fails.
 void plot_curve(const Setup& s, const std::vector<Point>& points, const fs::path& dir) {
   double top = 1.0;
   for (const Point& p : points)
-    if (p.converged) top = std::max(top, p.r.stretch);
+    if (p.converged) top = std::max(top, p.result.stretch);
   top *= 1.05;
   std::string analytic;
   for (int i = 0; i <= 400; ++i) {
@@ -350,37 +246,32 @@ int run_sweep(const EquilibriumArgs& args) {
   for (int i = 0; i < sw.count; ++i) {
     Point& p = points[i];
     try {
-      p.r = solve_equilibrium(s.env, gases[i], s.ambient);
+      p.result = solve_equilibrium(s.env, gases[i], s.ambient);
       p.converged = true;
     } catch (const SolverDiverged& e) {
-      p.why = e.what();
+      p.message = e.what();
       ++failed;
-      failures += std::string(failures.empty() ? "" : "; ") + num(p.fill) + " " + s.fill_unit + " (" + p.why + ")";
+      failures += std::string(failures.empty() ? "" : "; ") + num(p.fill) + " " + s.fill_unit + " (" + p.message + ")";
     }
     if (!args.json) {
       if (p.converged)
-        std::printf("%-12.6g %12.6g %12.6g %9.5f %12.6g %9.5f %12.6g\n", p.fill, p.moles, p.r.volume, p.r.stretch, p.r.gauge,
-                    p.r.max_stretch, analytic_gauge(s.scene.material, s.rest_radius, p.r.stretch));
+        std::printf("%-12.6g %12.6g %12.6g %9.5f %12.6g %9.5f %12.6g\n", p.fill, p.moles, p.result.volume, p.result.stretch, p.result.gauge,
+                    p.result.max_stretch, analytic_gauge(s.scene.material, s.rest_radius, p.result.stretch));
       else
-        std::printf("%-12.6g %12.6g  no equilibrium: %s\n", p.fill, p.moles, printable(p.why, 200).c_str());
+        std::printf("%-12.6g %12.6g  no equilibrium: %s\n", p.fill, p.moles, printable(p.message, 200).c_str());
       std::fflush(stdout);
     }
   }
 
   std::string csv = "fill,moles,volume,stretch,gauge,max_stretch,converged,analytic_gauge\n";
-  json rows = json::array();
   for (const Point& p : points) {
     char row[400];
     if (p.converged) {
-      const double a = analytic_gauge(s.scene.material, s.rest_radius, p.r.stretch);
-      std::snprintf(row, sizeof row, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,true,%.10g\n", p.fill, p.moles, p.r.volume,
-                    p.r.stretch, p.r.gauge, p.r.max_stretch, a);
-      json j = state_json(s, gases[&p - points.data()], p.r);
-      j["fill"] = p.fill;
-      rows.push_back(j);
+      const double a = analytic_gauge(s.scene.material, s.rest_radius, p.result.stretch);
+      std::snprintf(row, sizeof row, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,true,%.10g\n", p.fill, p.moles, p.result.volume,
+                    p.result.stretch, p.result.gauge, p.result.max_stretch, a);
     } else {
       std::snprintf(row, sizeof row, "%.10g,%.10g,,,,,false,\n", p.fill, p.moles);
-      rows.push_back({{"fill", p.fill}, {"moles", p.moles}, {"converged", false}, {"message", p.why}});
     }
     csv += row;
   }
@@ -389,16 +280,7 @@ int run_sweep(const EquilibriumArgs& args) {
   if (any) plot_curve(s, points, dir);
 
   if (args.json) {
-    json j = {{"scene", s.scene.name},
-              {"mesh", s.scene.mesh},
-              {"material", material_json(s.scene.material)},
-              {"fill_unit", s.fill_unit},
-              {"fill_key", s.fill_key},
-              {"rest_volume", s.env.rest_volume},
-              {"rest_radius", s.rest_radius},
-              {"rest_radius_from", s.rest_radius_exact ? "icosphere" : "equal_volume (approximate)"},
-              {"points", rows}};
-    std::cout << j.dump(2, ' ', true) << "\n";
+    std::cout << equilibrium_sweep_json(s, points) << "\n";
   } else {
     std::printf("analytic    thin sphere, R0 %.6g m%s; %s\n", s.rest_radius,
                 s.rest_radius_exact ? "" : " (equal-volume radius: approximate)", material_text(s.scene.material).c_str());
