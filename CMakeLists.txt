@@ -97,6 +97,8 @@ add_library(balloon_io STATIC
   src/io/world_runner.cpp
   src/io/model_selection.cpp
   src/io/render.cpp
+  src/io/check_report.cpp
+  src/io/equilibrium_report.cpp
 )
 target_include_directories(balloon_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -223,6 +225,9 @@ if(BALLOON_INSTALL)
   configure_file(cmake/balloon.pc.in ${PROJECT_BINARY_DIR}/balloon.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/balloon.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
+
+# --- the Python module (issue 16): src/python/CMakeLists.txt, option BALLOON_BUILD_PYTHON ------
+add_subdirectory(src/python)
 
 # --- tests -----------------------------------------------------------------------------------------
 if(BALLOON_BUILD_TESTS)
