@@ -28,6 +28,8 @@
 #include "balloon/physics/potential.hpp"
 #include "balloon/physics/simulation.hpp"
 #include "balloon/physics/world.hpp"
+#include "balloon/io/check_report.hpp"
+#include "balloon/io/equilibrium_report.hpp"
 #include "balloon/io/export.hpp"
 #include "balloon/io/import.hpp"
 #include "balloon/io/mesh_reader.hpp"

@@ -5,7 +5,8 @@
 #              installed `balloon simulate` on the same scene; a wrong version is refused
 #   c          examples/c (C11, balloon::balloon_c) the same way
 #   pkgconfig  examples/cpp/rise.cpp built with `pkg-config --cflags --libs balloon` only
-#   readme     the README's C++ and C snippets, built against it and run from the source folder
+#   python     the installed Python package (PYTHONPATH=P/lib/python3/dist-packages) the same way
+#   readme     the README's C++, C and Python snippets, built against it and run from the source folder
 #   rust       bindgen over the installed balloon.h, a Rust program linked to libballoon_c
 #              (skipped, exit 77, where bindgen or rustc is missing)
 # Usage: consumers_test.sh MODE BUILD_DIR SOURCE_DIR
@@ -121,6 +122,25 @@ case "$mode" in
     "$work/rise" "$work/scene.json" 200 > "$work/out.txt"
     compare "$work/out.txt"
     ;;
+  python)
+    scene
+    cli_reference
+    export PYTHONPATH="$prefix/lib/python3/dist-packages"
+    /usr/bin/python3 - "$work/scene.json" > "$work/out.txt" <<'PY'
+import sys
+import balloon
+sim = balloon.Simulation(balloon.load_scene(sys.argv[1]))
+sim.step(200)
+d = sim.diagnostics()
+print("version", balloon.__version__)
+print("vertices", len(sim.positions))
+print("steps", sim.steps)
+for k, v in (("t", d["time"]), ("volume", d["volume"]), ("gauge", d["gauge"]), ("cz", d["centroid"][2])):
+    print(k, "%.9g" % v)
+PY
+    grep -q install-test <(/usr/bin/python3 -c 'import balloon; print(balloon.__file__)') || fail "imported balloon from elsewhere"
+    compare "$work/out.txt"
+    ;;
   readme)
     # snippet LANG: the ```LANG block between <!-- snippet: NAME --> and <!-- /snippet --> in README.md
     snippet() {
@@ -140,6 +160,11 @@ PY
       printf 'target_link_libraries(app PRIVATE balloon::balloon_c)\nfind_package(balloon 0.2 CONFIG REQUIRED)\n'; } \
       > "$work/c/CMakeLists.txt"
     snippet c c > "$work/c/main.c"
+    snippet python python > "$work/snippet.py"
+    (cd "$src" && PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 "$work/snippet.py") > "$work/py.txt" ||
+      fail "the Python snippet exited $?"
+    cat "$work/py.txt"
+    grep -qE '^\(642, 3\) t 1\.000 s, volume 0\.[0-9]{5} m\^3' "$work/py.txt" || fail "the Python snippet printed something else"
     for lang in cpp c; do
       configure "$work/$lang" "$work/$lang/build" > "$work/$lang/configure.log" || { cat "$work/$lang/configure.log"; fail "configure $lang"; }
       cmake --build "$work/$lang/build" > "$work/$lang/build.log" || { cat "$work/$lang/build.log"; fail "build $lang"; }
