@@ -20,16 +20,7 @@ namespace {
 
 using Rgb = std::array<unsigned char, 3>;
 
-/// Viridis-like perceptual scale: dark blue (0) → teal → green → yellow (1).
-Rgb colour(double t) {
-  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
-  t = std::clamp(t, 0.0, 1.0) * 4.0;
-  const int i = std::min(3, static_cast<int>(t));
-  const double f = t - i;
-  Rgb c;
-  for (int k = 0; k < 3; ++k) c[static_cast<size_t>(k)] = static_cast<unsigned char>(stops[i][k] + f * (stops[i + 1][k] - stops[i][k]));
-  return c;
-}
+Rgb colour(double t) { return strain_colour(t); }
 
 /// A 3×5 pixel font for the legend's numbers and its label.
 const char* glyph(char ch) {
@@ -46,6 +37,7 @@ const char* glyph(char ch) {
     case '9': return "111101111001111";
     case '.': return "000000000000010";
     case '-': return "000000111000000";
+    case 'e': return "000011111100011";
     case 's': return "000011110001110";
     case 't': return "010111010010011";
     case 'r': return "000101110100100";
@@ -105,13 +97,47 @@ void write_png(const std::string& path, const Image& img) {
   write_file_atomically(path, bytes);
 }
 
-std::string fixed(double x, int digits) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, x);
-  return b;
+}  // namespace
+
+std::array<unsigned char, 3> strain_colour(double t) {
+  static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::isnan(t) ? 0.0 : std::clamp(t, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  Rgb c;
+  for (int k = 0; k < 3; ++k) c[static_cast<size_t>(k)] = static_cast<unsigned char>(stops[i][k] + f * (stops[i + 1][k] - stops[i][k]));
+  return c;
 }
 
-}  // namespace
+std::vector<ColourBarTick> colour_bar_ticks(double top) {
+  if (!(std::isfinite(top) && top > 0))
+    throw InvalidInput("the colour bar needs a finite top of its scale above 0, got " + std::to_string(top));
+  // The round step nearest (in ratio) to a quarter of the range.
+  const double raw = top / 4.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = decade;
+  for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    if (std::abs(std::log(m * decade / raw)) < std::abs(std::log(step / raw))) step = m * decade;
+  std::vector<ColourBarTick> ticks;
+  for (int k = 0;; ++k) {
+    const double v = k * step;
+    if (v > top * (1 + 1e-9)) break;
+    // %.3g tells every multiple of 1, 2, 2.5 or 5 x 10^n up to 7 steps exactly; the exponent is
+    // written short ("1e+05" -> "1e5", "2.5e-07" -> "2.5e-7") for the picture's small font.
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    std::string label = b;
+    if (const size_t e = label.find('e'); e != std::string::npos) {
+      std::string mantissa = label.substr(0, e), exponent = label.substr(e + 1);
+      const bool negative = !exponent.empty() && exponent[0] == '-';
+      if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) exponent.erase(0, 1);
+      exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+      label = mantissa + "e" + (negative ? "-" : "") + exponent;
+    }
+    ticks.push_back({v, label});
+  }
+  return ticks;
+}
 
 void render_png(const std::string& path, const Vertices& X, const Faces& F, const Eigen::VectorXd* strain,
                 const RenderOptions& o) {
@@ -133,12 +159,23 @@ void render_png(const std::string& path, const Vertices& X, const Faces& F, cons
   double radius = 0;
   for (Eigen::Index i = 0; i < X.rows(); ++i) radius = std::max(radius, (X.row(i).transpose() - c).norm());
   const int font = std::max(1, o.height / 200);
-  const int legend_w = o.legend && strain ? std::max(40 + 30 * font, o.width / 7) : 0;
-  const int view_w = o.width - legend_w;
-  const double scale = 2.1 * radius / std::min(view_w, o.height);  // metres per pixel
-
   double smax = o.strain_max;
   if (strain && smax <= 0) smax = std::max(1e-6, strain->maxCoeff());
+  std::vector<ColourBarTick> ticks;
+  size_t longest = 0;
+  if (o.legend && strain) {
+    ticks = colour_bar_ticks(smax);
+    for (const ColourBarTick& t : ticks) longest = std::max(longest, t.label.size());
+  }
+  // The legend fits its longest label: bar, tick mark, gap and text (4 font pixels a character).
+  const int bar_w_min = 8;
+  const int legend_w = o.legend && strain
+                           ? std::max({40 + 30 * font, o.width / 7,
+                                       4 * font + std::max(bar_w_min, o.width / 42) + 5 * font +
+                                           static_cast<int>(4 * longest) * font + 2 * font})
+                           : 0;
+  const int view_w = std::max(o.width - legend_w, 8);  // a tiny picture keeps some view (labels may clip)
+  const double scale = 2.1 * radius / std::min(view_w, o.height);  // metres per pixel
 
   Image img(o.width, o.height);
   const Eigen::Vector3d light = (-d + 0.4 * up - 0.3 * right).normalized();
@@ -185,16 +222,17 @@ void render_png(const std::string& path, const Vertices& X, const Faces& F, cons
       }
   }
   if (o.legend && strain) {
-    const int bar_w = std::max(8, legend_w / 6), x0 = view_w + 4 * font, top = o.height / 8, bottom = o.height - o.height / 8;
+    const int bar_w = std::max(bar_w_min, o.width / 42), x0 = view_w + 4 * font, top = o.height / 8,
+              bottom = o.height - o.height / 8;
     for (int y = top; y <= bottom; ++y) {
       const Rgb col = colour(static_cast<double>(bottom - y) / (bottom - top));
       for (int x = x0; x < x0 + bar_w; ++x) img.set(x, y, col);
     }
     const Rgb ink = {30, 30, 30};
-    for (int k = 0; k <= 4; ++k) {
-      const int y = bottom - k * (bottom - top) / 4;
+    for (const ColourBarTick& t : ticks) {
+      const int y = bottom - static_cast<int>(std::lround(t.value / smax * (bottom - top)));
       for (int x = x0 + bar_w; x < x0 + bar_w + 4 * font; ++x) img.set(x, y, ink);
-      img.text(x0 + bar_w + 5 * font, y - 2 * font, fixed(smax * k / 4.0, smax < 0.1 ? 3 : 2), font, ink);
+      img.text(x0 + bar_w + 5 * font, y - 2 * font, t.label, font, ink);
     }
     img.text(x0 - font, top - 9 * font, "strain", font, ink);
   }

@@ -3,7 +3,9 @@
 /// Pictures of an envelope: Embree ray casting, shaded, coloured by edge strain, with a legend.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
+#include <vector>
 
 #include "balloon/geometry/tri_mesh.hpp"
 
@@ -21,6 +23,23 @@ struct RenderOptions {
   /// Draw the colour bar with its scale.
   bool legend = true;
 };
+
+/// The colour scale of the pictures (and of GLB frames' vertex colours): viridis-like, dark blue
+/// at 0 through teal and green to yellow at 1, as 8-bit RGB. `fraction` is clamped to [0, 1].
+std::array<unsigned char, 3> strain_colour(double fraction);
+
+/// One labelled tick of the colour bar.
+struct ColourBarTick {
+  double value;       ///< the strain at the tick
+  std::string label;  ///< how it is written, e.g. "0.00025", "2.5", "1e5"
+};
+
+/// The colour bar's ticks for a scale from 0 to `top` (> 0, finite): 0 and the multiples of a
+/// round step (1, 2, 2.5 or 5 times a power of ten, about top / 4) up to `top`, three to seven
+/// of them, each labelled with as few digits as tell it exactly ("%.3g", exponents written
+/// "1e5", "2.5e-7"), so the labels are distinct for any range. Throws InvalidInput for a top
+/// that is not finite and > 0.
+std::vector<ColourBarTick> colour_bar_ticks(double top);
 
 /// Renders the mesh (X #V by 3, F #F by 3) orthographically, fitted to the frame, shaded by a
 /// headlight, coloured by `vertex_strain` (#V, interpolated across faces; null for plain grey),
