@@ -84,6 +84,9 @@ add_library(balloon_io STATIC
   src/io/assimp_reader.cpp
   src/io/import.cpp
   src/io/export.cpp
+  src/io/vtu.cpp
+  src/io/glb.cpp
+  src/io/frame_writers.cpp
   src/io/scene.cpp
   src/io/scene_mesh.cpp
   src/io/runner.cpp

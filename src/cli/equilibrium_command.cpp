@@ -232,11 +232,12 @@ int run_single(const EquilibriumArgs& args) {
   const EquilibriumResult r = solve_equilibrium(s.env, gas, s.ambient);  // SolverDiverged: nothing written
   make_out_dir(args.out);
 
-  const fs::path mesh_path =
-      fs::path(args.out) / (s.scene.frame_format == MeshFormat::Obj ? "equilibrium.obj" : "equilibrium.ply");
+  // One state: the mesh format of the scene's frames (pc2, a sequence, gives its mesh: OBJ).
+  const MeshFormat format = frame_mesh_format(s.scene.frame_format);
+  const fs::path mesh_path = fs::path(args.out) / (std::string("equilibrium.") + mesh_format_extension(format));
   const Eigen::VectorXd strain = vertex_strains(s.env, r.X);
   ExportOptions eo;
-  eo.format = s.scene.frame_format;
+  eo.format = format;
   eo.vertex_strain = &strain;
   eo.normals = true;
   eo.comment = "balloon equilibrium: stretch " + num(r.stretch) + ", gauge " + num(r.gauge) + " Pa";
@@ -422,7 +423,8 @@ void add_equilibrium_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--json", args->json, "Print the result as JSON (keys volume, rest_volume, stretch, gauge, pressure, "
                                       "max_stretch, converged, iterations, and more)");
   cmd->add_option("--out", args->out,
-                  "Output directory (created if missing): equilibrium.ply (or .obj, by output.frame_format) and "
+                  "Output directory (created if missing): equilibrium.ply (or .obj, .vtu, .glb by output.frame_format; "
+                  ".obj for pc2) and "
                   "equilibrium.json; with --sweep-fill, curve.csv, curve.gp and curve.png")
       ->capture_default_str();
   CLI::Option* sweep = cmd->add_option("--sweep-fill", args->sweep,

@@ -26,8 +26,9 @@ struct RenderArgs {
   double strain_max = 0;
 };
 
-/// A mesh as stored (frames keep their vertex order), or an icosphere.
-void load(const std::string& spec, double radius, Vertices& V, Faces& F) {
+/// A mesh as stored (frames keep their vertex order), or an icosphere. *file_strain: the file's
+/// per-vertex `strain` (a VTU frame's point data), or left empty.
+void load(const std::string& spec, double radius, Vertices& V, Faces& F, Eigen::VectorXd* file_strain = nullptr) {
   if (const int level = icosphere_spec_level(spec); level >= 0) {
     const TriMesh m = icosphere(level, radius);
     V = m.V();
@@ -37,15 +38,22 @@ void load(const std::string& spec, double radius, Vertices& V, Faces& F) {
   ImportOptions o;
   o.weld = false;  // keep the file's vertex order so a frame matches its rest mesh
   o.self_intersections = false;
-  ImportResult r = import_soup(read_mesh_file(spec), spec, o);
+  PolygonSoup soup = read_mesh_file(spec);
+  Eigen::VectorXd strain;
+  if (const auto it = soup.point_data.find("strain"); it != soup.point_data.end() && it->second.cols() == 1)
+    strain = it->second.col(0);
+  const Eigen::Index stored = soup.V.rows();
+  ImportResult r = import_soup(std::move(soup), spec, o);
   V = std::move(r.V);
   F = std::move(r.F);
+  if (file_strain && strain.size() == stored && V.rows() == stored) *file_strain = strain;  // vertices kept as stored
 }
 
 int run_render(const RenderArgs& a) {
   Vertices V, F0V;
   Faces F, F0;
-  load(a.mesh, a.radius, V, F);
+  Eigen::VectorXd file_strain;
+  load(a.mesh, a.radius, V, F, &file_strain);
   RenderOptions o;
   o.width = a.width;
   o.height = a.height;
@@ -61,10 +69,14 @@ int run_render(const RenderArgs& a) {
       throw InvalidInput(printable(a.rest) + " has other faces than " + printable(a.mesh) + ": the rest mesh must be the one the frame was simulated from");
     const TriMesh rest(F0V, F0);
     strain = vertex_max_of_edges(rest, edge_strains(rest, V));
+  } else if (file_strain.size() > 0) {
+    strain = file_strain;  // a VTU frame carries its strain: colour by it
   }
-  render_png(a.out, V, F, a.rest.empty() ? nullptr : &strain, o);
+  render_png(a.out, V, F, strain.size() > 0 ? &strain : nullptr, o);
   std::cout << "wrote " << printable(a.out) << " (" << a.width << " x " << a.height << ")";
-  if (!a.rest.empty()) std::cout << ", strain " << strain.minCoeff() << " .. " << strain.maxCoeff();
+  if (strain.size() > 0)
+    std::cout << ", strain " << strain.minCoeff() << " .. " << strain.maxCoeff()
+              << (a.rest.empty() ? " (the file's point data)" : "");
   std::cout << "\n";
   return kOk;
 }
@@ -74,8 +86,12 @@ int run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app, std::function<int()>& run) {
   auto a = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Draw a PNG of an envelope, coloured by strain against its rest mesh");
-  cmd->add_option("mesh", a->mesh, "Mesh file (e.g. a frame_000123.ply) or icosphere:LEVEL")->required();
-  cmd->add_option("--rest", a->rest, "Rest mesh (file or icosphere:LEVEL) to colour by edge strain");
+  cmd->add_option("mesh", a->mesh,
+                  "Mesh file (e.g. a frame_000123.ply, .vtu or .glb; any format balloon check reads) or icosphere:LEVEL")
+      ->required();
+  cmd->add_option("--rest", a->rest,
+                  "Rest mesh (file or icosphere:LEVEL) to colour by edge strain; without it a .vtu frame is coloured "
+                  "by its own strain point data");
   cmd->add_option("--radius", a->radius, "Radius of icosphere specs, m")->capture_default_str();
   cmd->add_option("--out", a->out, "PNG to write")->capture_default_str();
   cmd->add_option("--width", a->width, "Image width, pixels")->capture_default_str();

@@ -37,6 +37,7 @@ PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) 
                   std::to_string(limits.max_faces) + "); decimate the mesh or raise the limit");
   }
   soup.V.resize(nv, 3);
+  const bool y_up = soup.format == "gltf" || soup.format == "glb";  // Y up by the glTF 2.0 specification
   soup.polygons.reserve(static_cast<size_t>(nf));
   int base = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -48,7 +49,10 @@ PolygonSoup read_with_assimp(const std::string& path, const ReadLimits& limits) 
           throw IoError(printable(path) + ": vertex " + std::to_string(base + static_cast<int>(i)) +
                         " has a coordinate that is not finite or beyond " +
                         std::to_string(static_cast<long long>(limits.max_coordinate)) + "; fix the file or its units");
-      soup.V.row(base + static_cast<int>(i)) << p.x, p.y, p.z;
+      if (y_up)  // glTF's +Y up is balloon's +Z: (x, y, z) -> (x, -z, y), a rotation (orientation kept)
+        soup.V.row(base + static_cast<int>(i)) << p.x, -p.z, p.y;
+      else
+        soup.V.row(base + static_cast<int>(i)) << p.x, p.y, p.z;
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];

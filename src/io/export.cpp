@@ -13,6 +13,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
+#include "io/mesh_formats.hpp"
 
 namespace balloon {
 namespace {
@@ -69,18 +70,7 @@ std::string obj_text(const Vertices& V, const Faces& F, const ExportOptions& o) 
 std::string ply_bytes(const Vertices& V, const Faces& F, const ExportOptions& o) {
   const bool binary = o.format == MeshFormat::PlyBinary;
   Eigen::MatrixXd N;
-  if (o.normals) {
-    N = Eigen::MatrixXd::Zero(V.rows(), 3);
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      const Eigen::RowVector3d a = V.row(F(f, 0));
-      const Eigen::RowVector3d n = (V.row(F(f, 1)) - a).cross(V.row(F(f, 2)) - a);  // 2 A_f n_f
-      for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
-    }
-    for (Eigen::Index i = 0; i < V.rows(); ++i) {
-      const double len = N.row(i).norm();
-      if (len > 0) N.row(i) /= len;
-    }
-  }
+  if (o.normals) N = detail::vertex_normals(V, F);
   std::string s = "ply\nformat ";
   s += binary ? "binary_little_endian 1.0\n" : "ascii 1.0\n";
   s += "comment written by balloon\n";
@@ -127,6 +117,20 @@ std::string ply_bytes(const Vertices& V, const Faces& F, const ExportOptions& o)
 }
 
 }  // namespace
+
+Eigen::MatrixXd detail::vertex_normals(const Vertices& V, const Faces& F) {
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0));
+    const Eigen::RowVector3d n = (V.row(F(f, 1)) - a).cross(V.row(F(f, 2)) - a);  // 2 A_f n_f
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
+  }
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double len = N.row(i).norm();
+    if (len > 0) N.row(i) /= len;
+  }
+  return N;
+}
 
 AtomicWriter::AtomicWriter(std::string path) : path_(std::move(path)) {
   namespace fs = std::filesystem;
@@ -216,19 +220,42 @@ void write_mesh(const std::string& path, const Vertices& V, const Faces& F, cons
       if (body(F(f, 1)) != body(F(f, 0)) || body(F(f, 2)) != body(F(f, 0)))
         throw InvalidInput("face " + std::to_string(f) + " joins vertices of different bodies");
   }
-  write_file_atomically(path, o.format == MeshFormat::Obj ? obj_text(V, F, o) : ply_bytes(V, F, o));
+  if (o.vertex_velocity && (o.vertex_velocity->rows() != V.rows() || o.vertex_velocity->cols() != 3))
+    throw InvalidInput("vertex_velocity is " + std::to_string(o.vertex_velocity->rows()) + " by " +
+                       std::to_string(o.vertex_velocity->cols()) + " for " + std::to_string(V.rows()) +
+                       " vertices (wanted #V by 3)");
+  switch (o.format) {
+    case MeshFormat::Obj: write_file_atomically(path, obj_text(V, F, o)); break;
+    case MeshFormat::Vtu: write_file_atomically(path, detail::vtu_bytes(V, F, o)); break;
+    case MeshFormat::Glb: write_file_atomically(path, detail::glb_bytes(path, V, F, o)); break;
+    case MeshFormat::PlyAscii:
+    case MeshFormat::PlyBinary: write_file_atomically(path, ply_bytes(V, F, o)); break;
+  }
 }
 
 MeshFormat mesh_format_for(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".obj" || ext == ".OBJ") return MeshFormat::Obj;
   if (ext == ".ply" || ext == ".PLY") return MeshFormat::PlyBinary;
-  throw InvalidInput(printable(path) + ": balloon writes .obj and .ply meshes, not '" + printable(ext) + "'");
+  if (ext == ".vtu" || ext == ".VTU") return MeshFormat::Vtu;
+  if (ext == ".glb" || ext == ".GLB") return MeshFormat::Glb;
+  throw InvalidInput(printable(path) + ": balloon writes .obj, .ply, .vtu and .glb meshes, not '" + printable(ext) + "'");
+}
+
+const char* mesh_format_extension(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::Obj: return "obj";
+    case MeshFormat::Vtu: return "vtu";
+    case MeshFormat::Glb: return "glb";
+    case MeshFormat::PlyAscii:
+    case MeshFormat::PlyBinary: return "ply";
+  }
+  return "ply";
 }
 
 std::string frame_file_name(long index, MeshFormat format) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "frame_%06ld.%s", index, format == MeshFormat::Obj ? "obj" : "ply");
+  std::snprintf(buf, sizeof buf, "frame_%06ld.%s", index, mesh_format_extension(format));
   return buf;
 }
 

@@ -15,6 +15,7 @@
 #include "balloon/errors.hpp"
 #include "common/fp_guard.hpp"
 #include "io/assimp_reader.hpp"
+#include "io/mesh_formats.hpp"
 
 namespace balloon {
 namespace {
@@ -590,7 +591,8 @@ PolygonSoup parse_mesh(std::string_view bytes, const std::string& format, const 
   else if (format == "off") soup = parse_off(bytes, name, limits);
   else if (format == "ply") soup = parse_ply(bytes, name, limits);
   else if (format == "stl") soup = parse_stl(bytes, name, limits);
-  else fail(name, "", "balloon's own readers know obj, off, ply and stl, not '" + printable(format) + "'");
+  else if (format == "vtu") soup = detail::parse_vtu(bytes, name, limits);
+  else fail(name, "", "balloon's own readers know obj, off, ply, stl and vtu, not '" + printable(format) + "'");
   soup.reader = "balloon";
   return soup;
 }
@@ -602,9 +604,11 @@ PolygonSoup read_mesh_file(const std::string& path, MeshReader reader, const Rea
   if (ec || !fs::exists(st)) throw IoError(printable(path) + ": no such file; check the path");
   if (fs::is_directory(st)) throw IoError(printable(path) + ": is a directory, not a mesh file");
   const std::string ext = file_extension(path);
-  const bool native = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
+  const bool native = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl" || ext == "vtu";
   if (reader == MeshReader::Native && !native)
-    throw IoError(printable(path) + ": balloon's own readers know .obj, .off, .ply and .stl, not '." + printable(ext) + "'");
+    throw IoError(printable(path) + ": balloon's own readers know .obj, .off, .ply, .stl and .vtu, not '." + printable(ext) + "'");
+  if (reader == MeshReader::Assimp && ext == "vtu")
+    throw IoError(printable(path) + ": assimp does not read VTU files; use balloon's own reader (the default)");
   if (reader == MeshReader::Assimp || (reader == MeshReader::Auto && !native)) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw IoError(printable(path) + ": cannot be opened for reading (" + std::strerror(errno) + ")");

@@ -11,6 +11,7 @@
 #include "balloon/geometry/measures.hpp"
 #include "balloon/geometry/silhouette.hpp"
 #include "balloon/io/export.hpp"
+#include "balloon/io/frame_writers.hpp"
 #include "balloon/io/render.hpp"
 #include "balloon/physics/drag.hpp"
 #include "io/runner_internal.hpp"
@@ -130,6 +131,7 @@ std::string detail::summary_json(const RunSummary& s) {
     j["bodies"] = bodies;
   }
   j["frames"] = s.frames;
+  j["frame_times"] = s.frame_times;
   if (s.model) {
     const ModelChoice& m = *s.model;
     nlohmann::json alts = nlohmann::json::array();
@@ -332,25 +334,26 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
     series.clear();
   };
   double frame_time = -1;  // time of the last frame written
+  FrameWriter frames(options.out_dir, scene.frame_format, nv, F, {}, {scene.name}, scene.solver.pop_stretch - 1.0);
   auto write_frame = [&]() {
     const Eigen::VectorXd strain = vertex_strains(sim.envelope(), sim.positions());
-    ExportOptions eo;
-    eo.format = scene.frame_format;
-    eo.vertex_strain = &strain;
-    eo.normals = true;
+    Frame fr;
+    fr.time = sim.time();
+    fr.positions = &sim.positions();
+    fr.strain = &strain;
+    fr.velocities = &sim.velocities();
     char comment[128];
     std::snprintf(comment, sizeof comment, "balloon frame t = %.6f s", sim.time());
-    eo.comment = comment;
-    const fs::path frame = fs::path(options.out_dir) / frame_file_name(s.frames, scene.frame_format);
-    write_mesh(frame.string(), sim.positions(), sim.envelope().rest.F(), eo);
+    fr.comment = comment;
+    frames.write(fr);
+    s.frames = frames.frames();
+    frame_time = sim.time();
     if (scene.render) {
       RenderOptions ro;
       ro.strain_max = scene.solver.pop_stretch - 1.0;  // one scale for the whole sequence
-      fs::path png = frame;
-      render_png(png.replace_extension(".png").string(), sim.positions(), sim.envelope().rest.F(), &strain, ro);
+      const fs::path png = fs::path(options.out_dir) / (FrameWriter::frame_stem(s.frames - 1) + ".png");
+      render_png(png.string(), sim.positions(), sim.envelope().rest.F(), &strain, ro);
     }
-    ++s.frames;
-    frame_time = sim.time();
   };
 
   // Everything up to here is the set-up: an error in it is bad input (or an unwritable output
@@ -401,6 +404,8 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
       if (!series_lost && sim.time() > series_time) add_row(s.final_state);
       if (!output_failed && scene.frame_every > 0 && sim.time() > frame_time) write_frame();
     }
+    frames.finish();  // frames.pc2 in place, with every frame written
+    s.frame_times = frames.times();
     if (sim.popped()) {
       s.pop = sim.pop_event();
       if (s.status == "completed") s.status = "popped";

@@ -157,10 +157,6 @@ class Reader {
   std::set<std::string> used_;
 };
 
-std::string format_name(MeshFormat f) {
-  return f == MeshFormat::Obj ? "obj" : (f == MeshFormat::PlyAscii ? "ply_ascii" : "ply");
-}
-
 /// The body keys of a one-body scene.
 Scene::Body body_of(const Scene& s) {
   Scene::Body b;
@@ -510,8 +506,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   {
     Reader o = top.object("output");
     s.frame_every = o.integer("frame_every", s.frame_every, 0);
-    const std::string fmt = o.choice("frame_format", format_name(s.frame_format), {"ply", "ply_ascii", "obj"});
-    s.frame_format = fmt == "obj" ? MeshFormat::Obj : (fmt == "ply_ascii" ? MeshFormat::PlyAscii : MeshFormat::PlyBinary);
+    const std::vector<std::string> names = frame_format_names();
+    s.frame_format = parse_frame_format(
+        o.choice("frame_format", frame_format_name(s.frame_format), std::set<std::string>(names.begin(), names.end())));
     s.series_every = o.integer("series_every", s.series_every, 1);
     s.render = o.boolean("render", s.render);
     o.finish();
@@ -661,7 +658,7 @@ std::string scene_to_json(const Scene& s) {
                  {"tolerance", s.tolerance},
                  {"after_pop", s.stop_at_pop ? "stop" : "continue"}};
   j["output"] = {{"frame_every", s.frame_every},
-                 {"frame_format", format_name(s.frame_format)},
+                 {"frame_format", frame_format_name(s.frame_format)},
                  {"series_every", s.series_every},
                  {"render", s.render}};
   // ASCII only (\u escapes), so a name or mesh path from a file cannot put control sequences on

@@ -10,6 +10,7 @@
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/io/export.hpp"
+#include "balloon/io/frame_writers.hpp"
 #include "balloon/io/render.hpp"
 #include "balloon/io/runner.hpp"
 #include "io/runner_internal.hpp"
@@ -123,37 +124,40 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
     series.clear();
   };
   double frame_time = -1;
+  std::vector<std::string> names;
+  for (const Scene::Body& b : scene.bodies) names.push_back(b.name);
+  double pop = 0;
+  for (const Scene::Body& b : scene.bodies) pop = std::max(pop, b.pop_stretch);
+  FrameWriter frames(options.out_dir, scene.frame_format, total_vertices, F, vertex_body, names, pop - 1.0);
   auto write_frame = [&]() {
-    Vertices X(total_vertices, 3);
+    Vertices X(total_vertices, 3), vel(total_vertices, 3);
     Eigen::VectorXd strain(total_vertices);
     Eigen::Index v0 = 0;
     for (std::size_t i = 0; i < nb; ++i) {
       const Simulation& b = world.body(i);
       const Eigen::Index n = b.positions().rows();
       X.middleRows(v0, n) = b.positions();
+      vel.middleRows(v0, n) = b.velocities();
       strain.segment(v0, n) = vertex_strains(b.envelope(), b.positions());
       v0 += n;
     }
-    ExportOptions eo;
-    eo.format = scene.frame_format;
-    eo.vertex_strain = &strain;
-    eo.vertex_body = &vertex_body;
-    eo.normals = true;
+    Frame fr;
+    fr.time = world.time();
+    fr.positions = &X;
+    fr.strain = &strain;
+    fr.velocities = &vel;
     char comment[128];
     std::snprintf(comment, sizeof comment, "balloon frame t = %.6f s, %zu bodies", world.time(), nb);
-    eo.comment = comment;
-    const fs::path frame = fs::path(options.out_dir) / frame_file_name(s.frames, scene.frame_format);
-    write_mesh(frame.string(), X, F, eo);
+    fr.comment = comment;
+    frames.write(fr);
+    s.frames = frames.frames();
+    frame_time = world.time();
     if (scene.render) {
       RenderOptions ro;
-      double pop = 0;
-      for (const Scene::Body& b : scene.bodies) pop = std::max(pop, b.pop_stretch);
       ro.strain_max = pop - 1.0;
-      fs::path png = frame;
-      render_png(png.replace_extension(".png").string(), X, F, &strain, ro);
+      const fs::path png = fs::path(options.out_dir) / (FrameWriter::frame_stem(s.frames - 1) + ".png");
+      render_png(png.string(), X, F, &strain, ro);
     }
-    ++s.frames;
-    frame_time = world.time();
   };
   auto any_popped = [&] {
     for (std::size_t i = 0; i < nb; ++i)
@@ -199,6 +203,8 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
       if (!series_lost && world.time() > series_time) add_row();
       if (!output_failed && scene.frame_every > 0 && world.time() > frame_time) write_frame();
     }
+    frames.finish();  // frames.pc2 in place, with every frame written
+    s.frame_times = frames.times();
     Diagnostics& whole = s.final_state;
     whole.time = world.time();
     whole.moles = world.total_moles();

@@ -177,7 +177,7 @@ std::string base64(const std::string& in) {
 }
 }  // namespace
 
-TEST_CASE("glTF goes through assimp and gets the same policy", "[import][assimp]") {
+TEST_CASE("glTF goes through assimp and gets the same policy, turned from Y up to Z up", "[import][assimp]") {
   // A tetrahedron as glTF 2.0 with its buffer in a data URI, and a node that translates it.
   const float pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   const uint16_t idx[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
@@ -202,5 +202,10 @@ TEST_CASE("glTF goes through assimp and gets the same policy", "[import][assimp]
   CHECK(r.report.reader == "assimp");
   CHECK(r.report.accepted());
   CHECK(enclosed_volume(r.V, r.F) == Approx(1.0 / 6.0).epsilon(1e-6));
-  CHECK(r.V.col(2).minCoeff() == Approx(5.0));  // the node transform was applied
+  // The node transform was applied (glTF z 5..6), and glTF's +Y up turned into balloon's +Z:
+  // glTF (x, y, z) is balloon's (x, -z, y).
+  CHECK(r.V.col(1).maxCoeff() == Approx(-5.0));
+  CHECK(r.V.col(1).minCoeff() == Approx(-6.0));
+  CHECK(r.V.col(2).minCoeff() == Approx(0.0).margin(1e-12));
+  CHECK(r.V.col(2).maxCoeff() == Approx(1.0));
 }

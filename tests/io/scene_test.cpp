@@ -66,7 +66,7 @@ TEST_CASE("Scene keys are read with their units and choices", "[scene]") {
   CHECK(s.solver.integrator == Integrator::VelocityVerlet);
   CHECK(s.solver.substeps == 4);
   CHECK_FALSE(s.stop_at_pop);
-  CHECK(s.frame_format == MeshFormat::Obj);
+  CHECK(s.frame_format == FrameFormat::Obj);
 }
 
 TEST_CASE("Bad scenes are rejected with the key's path and the reason", "[scene]") {

@@ -2,11 +2,15 @@
 /// \file mesh_reader.hpp
 /// Reading polygon meshes from files, exactly as stored (no welding, no repair).
 ///
-/// OBJ, OFF, PLY (ASCII, binary little- and big-endian) and STL (ASCII and binary) are read by
-/// balloon's own double-precision readers, so a mesh balloon writes reads back bit for bit.
+/// OBJ, OFF, PLY (ASCII, binary little- and big-endian), STL (ASCII and binary) and VTU (VTK XML
+/// UnstructuredGrid, ASCII or base64 binary, uncompressed) are read by balloon's own
+/// double-precision readers, so a mesh balloon writes reads back bit for bit.
 /// Every other format assimp knows (glTF/GLB, 3DS, DAE, FBX, …) is read through assimp, whose
-/// Debian build stores coordinates in single precision.
+/// Debian build stores coordinates in single precision. glTF and GLB files are Y-up by their
+/// specification; they are turned to balloon's Z-up on reading: glTF (x, y, z) -> (x, -z, y).
 
+#include <Eigen/Core>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +27,9 @@ struct PolygonSoup {
   std::string reader;                       ///< "balloon" or "assimp"
   long skipped_elements = 0;                ///< points and lines, which are not surface
   int parts = 1;                            ///< objects / solids / meshes the file held
+  /// Per-vertex arrays the file stores, by name, #V rows each (VTU point data with one or three
+  /// components, e.g. a balloon frame's `strain`, `velocity`, `body`); empty for other formats.
+  std::map<std::string, Eigen::MatrixXd> point_data;
 };
 
 /// Which reader to use.
@@ -47,8 +54,8 @@ struct ReadLimits {
 PolygonSoup read_mesh_file(const std::string& path, MeshReader reader = MeshReader::Auto,
                            const ReadLimits& limits = {});
 
-/// Parses a mesh held in memory with balloon's own readers. `format` is "obj", "off", "ply" or
-/// "stl". `name` is used in messages. Throws IoError as read_mesh_file does.
+/// Parses a mesh held in memory with balloon's own readers. `format` is "obj", "off", "ply",
+/// "stl" or "vtu". `name` is used in messages. Throws IoError as read_mesh_file does.
 PolygonSoup parse_mesh(std::string_view bytes, const std::string& format,
                        const std::string& name = "<memory>", const ReadLimits& limits = {});
 

@@ -60,6 +60,7 @@ struct RunSummary {
   double max_volume = 0, peak_gauge = 0, max_strain = 0;
   Diagnostics final_state;
   long frames = 0;
+  std::vector<double> frame_times;  ///< each frame's time, s (frame i: frame_00000i.*, or sample i of frames.pc2)
   std::string out_dir;
   std::optional<ModelChoice> model;  ///< set when the scene asked for a tolerance
   /// A scene with `bodies`: each body's summary (empty for a one-body scene). The fields above
@@ -100,8 +101,11 @@ World make_scene_world(const Scene& scene, std::string* drag_reason = nullptr);
 /// With scene.tolerance > 0, the model is chosen first (choose_model) and the summary says how.
 /// Outputs:
 /// summary.json, timeseries.csv (t, volume, area, pressure, gauge, moles, max strain, centroid,
-/// velocity, drag area, energy), and mesh frames every scene.frame_every steps (PLY with
-/// per-vertex strain, or OBJ). Every file is written whole (temporary + rename).
+/// velocity, drag area, energy), and mesh frames every scene.frame_every steps in
+/// scene.frame_format (FrameWriter: PLY with per-vertex strain, OBJ, VTU with frames.pvd, GLB, or
+/// envelope.obj with frames.pc2). Every file is written whole (temporary + rename); frames.pc2 is
+/// put in place wherever the run stops after its start (completed, popped, diverged, failed,
+/// interrupted).
 /// Errors in the set-up (the scene, its mesh, its start outside the air model, the output
 /// directory, the first frame) are thrown as they are (InvalidInput, IoError), and nothing is left
 /// behind but complete first frames. From the first step on, the run's own failures are reported,
