@@ -49,6 +49,7 @@ add_executable(io_tests
   io/printable_test.cpp
   io/bodies_test.cpp
   io/two_balloons_test.cpp
+  io/frame_formats_test.cpp
 )
 target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_options(io_tests PRIVATE ${BALLOON_WARNINGS})
@@ -99,6 +100,9 @@ add_test(NAME cli.simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate
 # balloon equilibrium: one state and fill sweeps against the thin-sphere laws written in the script
 add_test(NAME cli.equilibrium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/equilibrium_cli_test.sh $<TARGET_FILE:balloon>
   ${PROJECT_SOURCE_DIR})
+# VTU and PC2 frames read by meshio and numpy, against the PLY frames of the same runs
+add_test(NAME formats.vtu_pc2_meshio COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/io/vtu_meshio_test.py
+  $<TARGET_FILE:balloon>)
 add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh $<TARGET_FILE:balloon>)
 # The unreadable-file row needs a user who cannot read a mode-000 file (as root: setpriv to nobody);
 # where there is none it exits 77, reported as skipped.

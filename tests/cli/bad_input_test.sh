@@ -80,6 +80,10 @@ row mesh_lies_about_format 2 "liar.ply, line 1: a PLY file starts with the line 
 mkdir "$tmp/folder.obj"
 row mesh_directory 2 "is a directory" -- "$balloon" check "$tmp/folder.obj"
 row mesh_missing_file 2 "no such file" -- "$balloon" check "$tmp/missing.obj"
+printf '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" compressor="vtkZLibDataCompressor">\n' > "$tmp/zipped.vtu"
+row mesh_vtu_compressed 2 "zipped.vtu: its data is compressed \\(vtkZLibDataCompressor\\), which balloon does not read; save it uncompressed" -- "$balloon" check "$tmp/zipped.vtu"
+printf '<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0">\n' > "$tmp/poly.vtu"
+row mesh_vtu_not_unstructured 2 "poly.vtu: is a VTK XML file of type 'PolyData'; balloon reads UnstructuredGrid" -- "$balloon" check "$tmp/poly.vtu"
 # Hostile bytes: messages quote the file's bytes (and its name) printable, escaped as \x1b, \r, ...;
 # raw_free then proves that no raw control byte reached stdout or stderr.
 printf 'solid x\n\x1b[31mred\x00\xff\x91\r\nendsolid\n' > "$tmp/hostile.stl"
@@ -137,7 +141,9 @@ raw_free scene_hostile_name_printed
 printf '{"ambient": {"pressure": 101325, "temperature": 288.15, "density": 1.3}}' > "$tmp/air.json"
 row scene_ambient_disagrees 2 "air.json: 'ambient.density' 1.3 kg/m\\^3 is 6.12% above what the ideal gas law gives .* give only two of ambient.pressure, ambient.temperature and ambient.density" -- "$balloon" simulate "$tmp/air.json" --out "$tmp/o11"
 row scene_unwritable_output 2 "/proc/balloon: cannot create the output directory" -- "$balloon" simulate --out /proc/balloon
-for d in o1 o2 o3 o4 o5 o6 o7 o8 o9 o10 o11; do
+printf '{"output": {"frame_format": "gltf"}}' > "$tmp/format.json"
+row scene_unknown_frame_format 2 "format.json: 'output.frame_format' must be one of glb, obj, pc2, ply, ply_ascii, vtu, got \"gltf\"" -- "$balloon" simulate "$tmp/format.json" --out "$tmp/o12"
+for d in o1 o2 o3 o4 o5 o6 o7 o8 o9 o10 o11 o12; do
   if [ -e "$tmp/$d/summary.json" ] || [ -e "$tmp/$d/timeseries.csv" ]; then echo "FAIL bad scene $d wrote outputs"; fail=1; fi
 done
 exit $fail

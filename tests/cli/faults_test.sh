@@ -43,6 +43,39 @@ for sig in INT TERM; do
   frames_complete "sig$sig" "$out" 1
 done
 
+# The same interruption with a point cache and a ParaView collection: frames.pc2 is put in place
+# whole (its header counts every sample the file holds, one per frame of the summary), and
+# frames.pvd lists exactly the frames on disk.
+for fmt in pc2 vtu; do
+  out="$tmp/int_$fmt"
+  sed "s/\"frame_every\": 20/\"frame_every\": 20, \"frame_format\": \"$fmt\"/" "$tmp/long.json" > "$tmp/long_$fmt.json"
+  "$balloon" simulate "$tmp/long_$fmt.json" --quiet --out "$out" &
+  pid=$!
+  # Signal once three frames are written (the cache grows under a hidden temporary name).
+  for _ in $(seq 1 300); do
+    if [ "$fmt" = vtu ]; then [ -e "$out/frame_000002.vtu" ] && break
+    else [ "$(cat "$out"/.frames.pc2.* 2>/dev/null | wc -c)" -ge $((32 + 3 * 642 * 12)) ] && break; fi
+    sleep 0.1
+  done
+  sleep 0.5
+  kill -s INT "$pid"
+  wait "$pid"; status=$?
+  check "$fmt sigINT exit 130" test "$status" -eq 130
+  check "$fmt sigINT summary interrupted" grep -q '"status": "interrupted"' "$out/summary.json"
+  check "$fmt sigINT no temporary files" bash -c "! ls -A '$out' | grep -q '^\\.'"
+  frames=$(grep '"frames":' "$out/summary.json" | grep -o '[0-9]*')
+  check "$fmt sigINT $frames frames" test "$frames" -ge 2
+  if [ "$fmt" = pc2 ]; then
+    samples=$(od -An -t d4 -j 28 -N 4 "$out/frames.pc2" | tr -d ' ')
+    check "pc2 sigINT header counts the $frames frames" test "$samples" = "$frames"
+    check "pc2 sigINT size holds them" test "$(stat -c %s "$out/frames.pc2")" -eq $((32 + frames * 642 * 12))
+  else
+    check "vtu sigINT pvd lists the $frames frames" test "$(grep -c '<DataSet ' "$out/frames.pvd")" -eq "$frames"
+    check "vtu sigINT every listed frame on disk" test "$(ls "$out" | grep -c '^frame_.*\.vtu$')" -eq "$frames"
+    check "vtu sigINT pvd closed" bash -c "tail -1 '$out/frames.pvd' | grep -qx '</VTKFile>'"
+  fi
+done
+
 # A balloon popped 0.5 m above the bottom of the standard atmosphere (-5 km) falls out of it: the
 # run fails after it started (exit 4). The failing step is rolled back: the summary, the last
 # series row and the last frame are the last state inside the atmosphere.

@@ -110,4 +110,28 @@ check bodies_frame_body_property grep -q "property int body" "$tmp/two/frame_000
 check bodies_frame_tags awk '/^end_header/ { body = 1; next } body && NF >= 8 && n < 84 { count[$NF]++; n++ }
   END { exit !(count[0] == 42 && count[1] == 42) }' "$tmp/two/frame_000001.ply"
 
+# 12. The frame formats people open (docs/formats.md): a ParaView collection of VTU frames, a Blender
+# point cache with its mesh, glTF binaries; balloon render draws a .vtu frame coloured by its own
+# strain, and a .glb frame against its rest mesh; balloon equilibrium writes its state as .vtu.
+for fmt in vtu pc2 glb; do
+  printf '{"envelope": {"mesh": "icosphere:2"}, "solver": {"duration": 0.02}, "output": {"frame_every": 5, "frame_format": "%s"}}' "$fmt" > "$tmp/$fmt.json"
+  check "format_${fmt}_runs" run 0 "$tmp/$fmt.log" -- "$balloon" simulate "$tmp/$fmt.json" --quiet --out "$tmp/$fmt"
+done
+check format_vtu_files test -f "$tmp/vtu/frame_000002.vtu" -a -f "$tmp/vtu/frames.pvd"
+check format_vtu_pvd_lists_3 test "$(grep -c '<DataSet ' "$tmp/vtu/frames.pvd")" -eq 3
+check format_pc2_files bash -c "[ \"\$(ls '$tmp/pc2')\" = \"\$(printf 'envelope.obj\nframes.pc2\nsummary.json\ntimeseries.csv')\" ]"
+check format_pc2_header bash -c "head -c 12 '$tmp/pc2/frames.pc2' | tr -d '\\000' | grep -qx POINTCACHE2"
+check format_pc2_samples test "$(od -An -t d4 -j 28 -N 4 "$tmp/pc2/frames.pc2" | tr -d ' ')" -eq 3
+check format_pc2_size test "$(stat -c %s "$tmp/pc2/frames.pc2")" -eq $((32 + 3 * 162 * 12))
+check format_pc2_envelope_valid "$balloon" check "$tmp/pc2/envelope.obj" --no-self-intersections
+check format_glb_valid "$balloon" check "$tmp/glb/frame_000002.glb" --no-self-intersections
+check render_vtu run 0 "$tmp/rv.log" -- "$balloon" render "$tmp/vtu/frame_000002.vtu" --out "$tmp/rv.png"
+check render_vtu_own_strain grep -q "(the file's point data)" "$tmp/rv.log"
+check render_vtu_png bash -c "head -c 8 '$tmp/rv.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check render_glb run 0 "$tmp/rg.log" -- "$balloon" render "$tmp/glb/frame_000002.glb" --rest icosphere:2 --out "$tmp/rg.png"
+check render_glb_strain grep -q "strain 0.0" "$tmp/rg.log"
+printf '{"envelope": {"mesh": "icosphere:2"}, "gas": {"inflow": 0, "fill": {"overpressure": 1000}}, "output": {"frame_format": "vtu"}}' > "$tmp/eq_vtu.json"
+check equilibrium_vtu run 0 "$tmp/eqv.log" -- "$balloon" equilibrium "$tmp/eq_vtu.json" --out "$tmp/eqv"
+check equilibrium_vtu_file "$balloon" check "$tmp/eqv/equilibrium.vtu" --no-self-intersections
+
 exit $fail

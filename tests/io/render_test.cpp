@@ -70,3 +70,38 @@ TEST_CASE("A rendered sphere covers pi r^2 of the picture and colours by strain"
   CHECK_THROWS_AS(render_png(path, X, rest.F(), &strain, RenderOptions{8, 8}), InvalidInput);
   CHECK_FALSE(std::filesystem::exists(path));
 }
+
+TEST_CASE("The colour bar's labels are distinct round numbers for any range (0 to 1.05e-3 read 0.001 three times before)", "[render]") {
+  struct Case {
+    double top;
+    std::vector<std::string> labels;
+  };
+  for (const Case& c : {Case{1.05e-3, {"0", "0.00025", "0.0005", "0.00075", "0.001"}},
+                        Case{0.5, {"0", "0.1", "0.2", "0.3", "0.4", "0.5"}},
+                        Case{12, {"0", "2.5", "5", "7.5", "10"}},
+                        Case{3e5, {"0", "1e5", "2e5", "3e5"}},
+                        Case{1.0, {"0", "0.25", "0.5", "0.75", "1"}},
+                        Case{2.4e-7, {"0", "5e-8", "1e-7", "1.5e-7", "2e-7"}}}) {
+    INFO("top " << c.top);
+    const std::vector<ColourBarTick> ticks = colour_bar_ticks(c.top);
+    std::vector<std::string> labels;
+    for (const ColourBarTick& t : ticks) labels.push_back(t.label);
+    CHECK(labels == c.labels);
+  }
+  // Any range: 3 to 7 ticks from 0 to at most the top, each label distinct and telling its value.
+  for (double top = 1e-9; top < 1e9; top *= 1.37) {
+    INFO("top " << top);
+    const std::vector<ColourBarTick> ticks = colour_bar_ticks(top);
+    CHECK(ticks.size() >= 3);
+    CHECK(ticks.size() <= 7);
+    CHECK(ticks.front().value == 0);
+    CHECK(ticks.back().value <= top * (1 + 1e-9));
+    for (size_t i = 0; i < ticks.size(); ++i) {
+      CHECK(std::stod(ticks[i].label) == Approx(ticks[i].value).epsilon(1e-12).margin(1e-300));
+      CHECK(ticks[i].label.size() <= 7);
+      for (size_t k = 0; k < i; ++k) CHECK(ticks[k].label != ticks[i].label);
+    }
+  }
+  CHECK_THROWS_AS(colour_bar_ticks(0.0), InvalidInput);
+  CHECK_THROWS_AS(colour_bar_ticks(std::nan("")), InvalidInput);
+}
