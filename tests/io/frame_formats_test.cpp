@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include "balloon/io/mesh_reader.hpp"
 #include "balloon/io/runner.hpp"
 #include "balloon/io/scene.hpp"
+#include "support/printable_check.hpp"
 
 using namespace balloon;
 namespace fs = std::filesystem;
@@ -505,4 +507,56 @@ TEST_CASE("FrameWriter refuses a frame of another vertex count and leaves the ca
   CHECK_THROWS_AS(FrameWriter(dir.string(), FrameFormat::Vtu, 5, m.F()), InvalidInput);
   fs::remove_all(dir);
   fs::remove_all(dir2);
+}
+
+TEST_CASE("Fuzz-style: mutated VTU files parse index-valid or are refused with a printable message", "[reader][formats][vtu][fuzz]") {
+  // Seeds: a balloon frame (base64 binary, two pieces' worth of data in one) and an ASCII file.
+  const TriMesh m = icosphere(1, 1.0);
+  const fs::path dir = scratch("vtu_fuzz");
+  Eigen::VectorXd strain = Eigen::VectorXd::Constant(m.num_vertices(), 0.25);
+  ExportOptions o;
+  o.format = MeshFormat::Vtu;
+  o.vertex_strain = &strain;
+  o.time = 1.5;
+  write_mesh((dir / "s.vtu").string(), m.V(), m.F(), o);
+  const std::vector<std::string> seeds = {
+      slurp(dir / "s.vtu"),
+      "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid><Piece NumberOfPoints=\"3\" NumberOfCells=\"1\">"
+      "<Points><DataArray type=\"Float32\" NumberOfComponents=\"3\">0 0 0 1 0 0 0 1 0</DataArray></Points>"
+      "<Cells><DataArray type=\"Int32\" Name=\"connectivity\">0 1 2</DataArray>"
+      "<DataArray type=\"Int32\" Name=\"offsets\">3</DataArray><DataArray type=\"UInt8\" Name=\"types\">5</DataArray>"
+      "</Cells></Piece></UnstructuredGrid></VTKFile>"};
+  fs::remove_all(dir);
+  static const char hostile[] = {'<', '>', '/', '"', '=', '\x1b', '\r', '\0', '\xff', 'A', '0', '9', ' ', '+', '-'};
+  std::mt19937 rng(16);
+  long parsed = 0, refused = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::string bytes = seeds[static_cast<size_t>(k) % seeds.size()];
+    const int edits = std::uniform_int_distribution<int>(1, 6)(rng);
+    for (int e = 0; e < edits; ++e) {
+      const size_t at = std::uniform_int_distribution<size_t>(0, bytes.size() - 1)(rng);
+      const char c = hostile[std::uniform_int_distribution<size_t>(0, sizeof hostile - 1)(rng)];
+      switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
+        case 0: bytes[at] = c; break;
+        case 1: bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(at), c); break;
+        default: bytes.erase(at, std::uniform_int_distribution<size_t>(1, 40)(rng)); break;
+      }
+      if (bytes.empty()) bytes = "<";
+    }
+    try {
+      ReadLimits limits;
+      limits.max_vertices = limits.max_faces = 100000;
+      const PolygonSoup soup = parse_mesh(bytes, "vtu", k % 2 ? "f.vtu" : "evil\x1b[31m.vtu", limits);
+      for (const auto& poly : soup.polygons)
+        for (int i : poly) REQUIRE((i >= 0 && i < soup.V.rows()));
+      for (const auto& [name, data] : soup.point_data) REQUIRE(data.rows() == soup.V.rows());
+      ++parsed;
+    } catch (const IoError& e) {
+      ++refused;
+      INFO("input " << printable(bytes, 300));
+      REQUIRE(test::printable_ascii(e.what()));
+    }
+  }
+  CHECK(parsed > 20);  // some mutations (in numbers, names, whitespace) still parse
+  CHECK(refused > 1000);
 }
