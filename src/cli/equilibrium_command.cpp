@@ -304,7 +304,8 @@ void add_equilibrium_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--json", args->json, "Print the result as JSON (keys volume, rest_volume, stretch, gauge, pressure, "
                                       "max_stretch, converged, iterations, and more)");
   cmd->add_option("--out", args->out,
-                  "Output directory (created if missing): equilibrium.ply (or .obj, by output.frame_format) and "
+                  "Output directory (created if missing): equilibrium.ply (or .obj, .vtu, .glb by output.frame_format; "
+                  ".obj for pc2) and "
                   "equilibrium.json; with --sweep-fill, curve.csv, curve.gp and curve.png")
       ->capture_default_str();
   CLI::Option* sweep = cmd->add_option("--sweep-fill", args->sweep,

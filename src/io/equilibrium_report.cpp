@@ -8,6 +8,7 @@
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/io/export.hpp"
+#include "balloon/io/frame_writers.hpp"
 #include "balloon/io/runner.hpp"
 #include "balloon/physics/membrane.hpp"
 
@@ -118,11 +119,12 @@ void write_equilibrium_mesh(SceneEquilibrium& st, const std::string& out_dir) {
   namespace fs = std::filesystem;
   const EquilibriumSetup& s = st.setup;
   const EquilibriumResult& r = st.result;
-  const fs::path mesh_path =
-      fs::path(out_dir) / (s.scene.frame_format == MeshFormat::Obj ? "equilibrium.obj" : "equilibrium.ply");
+  // One state: the mesh format of the scene's frames (pc2, a sequence, gives its mesh: OBJ).
+  const MeshFormat format = frame_mesh_format(s.scene.frame_format);
+  const fs::path mesh_path = fs::path(out_dir) / (std::string("equilibrium.") + mesh_format_extension(format));
   const Eigen::VectorXd strain = vertex_strains(s.env, r.X);
   ExportOptions eo;
-  eo.format = s.scene.frame_format;
+  eo.format = format;
   eo.vertex_strain = &strain;
   eo.normals = true;
   eo.comment = "balloon equilibrium: stretch " + num(r.stretch) + ", gauge " + num(r.gauge) + " Pa";
