@@ -151,7 +151,12 @@ target_compile_options(balloon_c PRIVATE ${BALLOON_WARNINGS})
 # Only the balloon_* functions are exported: the static libraries inside stay hidden.
 set_target_properties(balloon_c PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-target_link_options(balloon_c PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  # Export the balloon_* functions and nothing else (not even libstdc++'s template instances).
+  target_link_options(balloon_c PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined
+    -Wl,--version-script=${PROJECT_SOURCE_DIR}/src/c/balloon_c.map)
+  set_property(TARGET balloon_c APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/src/c/balloon_c.map)
+endif()
 add_library(balloon::balloon_c ALIAS balloon_c)
 
 # --- the balloon command -------------------------------------------------------------------------
@@ -204,6 +209,7 @@ if(BALLOON_INSTALL)
   install(TARGETS balloon_c
     EXPORT balloon_cTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT balloon_cTargets NAMESPACE balloon:: DESTINATION ${BALLOON_CMAKE_DIR})
@@ -226,7 +232,9 @@ if(BALLOON_INSTALL)
   # The prefix relative to the .pc file, so `cmake --install --prefix P` anywhere stays valid.
   file(RELATIVE_PATH BALLOON_PC_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
   configure_file(cmake/balloon.pc.in ${PROJECT_BINARY_DIR}/balloon.pc @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/balloon.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  configure_file(cmake/balloon_c.pc.in ${PROJECT_BINARY_DIR}/balloon_c.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/balloon.pc ${PROJECT_BINARY_DIR}/balloon_c.pc
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
 
 # --- the Python module (issue 16): src/python/CMakeLists.txt, option BALLOON_BUILD_PYTHON ------

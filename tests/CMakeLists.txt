@@ -146,5 +146,9 @@ foreach(consumer cpp c pkgconfig python readme rust)
   set_tests_properties(install.${consumer}_consumer PROPERTIES FIXTURES_REQUIRED installed SKIP_RETURN_CODE 77)
 endforeach()
 
+# Every relative link and anchor in README.md and docs/*.md resolves.
+add_test(NAME docs.links COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_doc_links.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 add_test(NAME tests.coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_coverage.py
   ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR} ${BALLOON_CATCH_BINARIES})

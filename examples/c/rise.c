@@ -17,6 +17,11 @@ int main(int argc, char** argv) {
   }
   const size_t n = balloon_sim_vertex_count(sim);
   double* xyz = malloc(3 * n * sizeof *xyz);
+  if (!xyz) {
+    fprintf(stderr, "rise_c: out of memory\n");
+    balloon_sim_destroy(sim);
+    return 2;
+  }
   s = balloon_sim_positions(sim, xyz, 3 * n);
   double top = -1e300;
   for (size_t i = 0; s == BALLOON_OK && i < n; ++i)

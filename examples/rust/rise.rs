@@ -1,6 +1,7 @@
 // rise_rs SCENE.json STEPS: the C interface from Rust, through bindings that bindgen generates
 // from balloon.h (`bindgen balloon.h --allowlist-function 'balloon_.*' --allowlist-type 'balloon_.*'
-// --allowlist-var 'BALLOON_.*' -o balloon_sys.rs`, beside this file). Link with -lballoon_c.
+// --allowlist-var 'BALLOON_.*' --size_t-is-usize -o balloon_sys.rs`, beside this file). Link with
+// -lballoon_c.
 // Prints the state, one `key value` per line, as examples/c/rise.c does.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case, dead_code)]
 mod sys {

@@ -42,7 +42,8 @@ typedef enum balloon_status {
   BALLOON_INVALID_INPUT = 1,       /**< a scene, mesh or option is malformed or non-physical */
   BALLOON_IO_ERROR = 2,            /**< a file could not be read */
   BALLOON_SOLVER_DIVERGED = 3,     /**< the integrator diverged: the state is the last good one */
-  BALLOON_OUT_OF_MODEL_RANGE = 4,  /**< the envelope left the air model's range */
+  BALLOON_OUT_OF_MODEL_RANGE = 4,  /**< while stepping, the envelope left the air model's range (a
+                                      start outside it is BALLOON_INVALID_INPUT) */
   BALLOON_BUFFER_TOO_SMALL = 5,    /**< a capacity is below what the copy needs (nothing copied) */
   BALLOON_NULL_ARGUMENT = 6,       /**< a required pointer was NULL */
   BALLOON_INTERNAL_ERROR = 7       /**< anything else (a bug, or out of memory) */
@@ -69,7 +70,8 @@ typedef struct balloon_diagnostics {
   double gravity_energy; /**< gravitational potential energy of envelope and gas, J */
   double energy;       /**< kinetic + potential + gravity_energy, J */
   double momentum[3];  /**< sum of m_i v_i (envelope and gas), kg m/s */
-  int popped;          /**< 1 once the envelope has popped, else 0 */
+  int32_t popped;      /**< 1 once the envelope has popped, else 0 */
+  int32_t reserved;    /**< 0 (no hidden padding at the end) */
 } balloon_diagnostics;
 
 /** What balloon_sim_poll_event reports. */
@@ -79,12 +81,13 @@ typedef enum balloon_event_kind {
 } balloon_event_kind;
 
 typedef struct balloon_event {
-  balloon_event_kind kind;
+  int32_t kind;        /**< a balloon_event_kind */
+  int32_t edge;        /**< the edge that tore (springs), or -1 */
+  int32_t triangle;    /**< the triangle that tore (membranes), or -1 */
+  int32_t reserved;    /**< 0 (keeps the doubles aligned with no hidden padding) */
   double time;         /**< s */
   double position[3];  /**< where it tore (edge midpoint or triangle centroid), m */
   double stretch;      /**< the stretch L/L0 (or principal stretch) at the tear */
-  int32_t edge;        /**< the edge that tore (springs), or -1 */
-  int32_t triangle;    /**< the triangle that tore (membranes), or -1 */
 } balloon_event;
 
 /** The library's version, e.g. "0.2.0". */
@@ -108,8 +111,9 @@ BALLOON_C_API balloon_status balloon_sim_create_file(const char* scene_path, bal
 /** Creates a simulation of your own mesh: `vertex_count` vertices (xyz, 3 doubles each, m) and
  * `triangle_count` triangles (3 vertex indices each, counter-clockwise seen from outside), with
  * every other setting from the scene JSON `options_json` (NULL or "{}": the defaults; its
- * envelope.mesh is ignored). The mesh must be a valid closed envelope (checked as `balloon check`
- * does, without welding or repairs, so the vertex order is yours). */
+ * envelope.mesh is ignored). The mesh must be a valid closed envelope as it is (checked as
+ * `balloon check` does, with no welding or repairs): every vertex on a triangle, wound outward,
+ * so the vertex and triangle order stay yours. Refused: a tolerance, envelope.subdivide, bodies. */
 BALLOON_C_API balloon_status balloon_sim_create_mesh(const double* vertices, size_t vertex_count,
                                                      const int32_t* triangles, size_t triangle_count,
                                                      const char* options_json, balloon_sim** out);

@@ -54,6 +54,7 @@ Simulation::Simulation(EnvelopeModel envelope, Gas gas, Environment environment,
     : impl_(std::make_unique<Impl>(std::move(envelope), gas, std::move(environment), options, position)) {}
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 // The public interface forwards to the state behind it.
 void Simulation::set_drag_area(std::unique_ptr<DragAreaMethod> method) { impl_->set_drag_area(std::move(method)); }

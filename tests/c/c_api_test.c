@@ -100,6 +100,9 @@ static void same_as_cpp(void) {
   CHECK(balloon_sim_strains(sim, strain, n - 1) == BALLOON_BUFFER_TOO_SMALL);
   CHECK(balloon_sim_triangles(sim, tri, 5) == BALLOON_BUFFER_TOO_SMALL);
   CHECK(balloon_sim_velocities(sim, xyz, 3 * n) == BALLOON_OK);
+  CHECK(balloon_sim_velocities(sim, xyz, 3) == BALLOON_BUFFER_TOO_SMALL);
+  CHECK(balloon_sim_normals(sim, xyz, 3 * n - 3) == BALLOON_BUFFER_TOO_SMALL);
+  CHECK(balloon_sim_positions(sim, NULL, 3 * n) == BALLOON_NULL_ARGUMENT);
 
   balloon_event e;
   CHECK(balloon_sim_poll_event(sim, &e) == BALLOON_OK && e.kind == BALLOON_EVENT_NONE);
@@ -177,6 +180,20 @@ static void pop(void) {
   CHECK(balloon_sim_step(sim, 10) == BALLOON_OK);
   CHECK(balloon_sim_diagnostics(sim, &d) == BALLOON_OK && d.steps == steps);
   balloon_sim_destroy(sim);
+
+  /* after_pop "continue": the torn envelope falls on, and the pop is still reported once. */
+  CHECK(balloon_sim_create_json(
+            "{\"envelope\": {\"mesh\": \"icosphere:2\"}, \"material\": {\"pop_stretch\": 1.2},"
+            " \"gas\": {\"inflow\": 5.0}, \"solver\": {\"integrator\": \"implicit_euler\", \"dt\": 2e-3,"
+            " \"after_pop\": \"continue\"}}",
+            &sim) == BALLOON_OK);
+  if (!sim) return;
+  CHECK(balloon_sim_step(sim, (int)steps + 20) == BALLOON_OK);
+  CHECK(balloon_sim_diagnostics(sim, &d) == BALLOON_OK);
+  CHECK(d.popped == 1 && d.steps == steps + 20);
+  CHECK(balloon_sim_poll_event(sim, &e) == BALLOON_OK && e.kind == BALLOON_EVENT_POP);
+  CHECK(balloon_sim_poll_event(sim, &e) == BALLOON_OK && e.kind == BALLOON_EVENT_NONE);
+  balloon_sim_destroy(sim);
 }
 
 /* A regular octahedron of the caller's own arrays; then an open one and a bad index. */
@@ -207,6 +224,50 @@ static void own_mesh(void) {
   const int32_t bad[] = {0, 2, 6};
   CHECK(balloon_sim_create_mesh(V, 6, bad, 1, opts, &sim) == BALLOON_INVALID_INPUT);
   CHECK(strstr(balloon_last_error(), "triangle 0") != NULL);
+  /* The arrays are used as they are: an unused vertex, or inward winding, is refused rather than
+   * mended (the caller's buffers would no longer match). */
+  const double V7[] = {1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, -1, 5, 5, 5};
+  CHECK(balloon_sim_create_mesh(V7, 7, F, 8, opts, &sim) == BALLOON_INVALID_INPUT);
+  CHECK(strstr(balloon_last_error(), "6 vertices and 8 triangles kept") != NULL);
+  int32_t inward[24];
+  for (int f = 0; f < 8; ++f) {
+    inward[3 * f] = F[3 * f];
+    inward[3 * f + 1] = F[3 * f + 2];
+    inward[3 * f + 2] = F[3 * f + 1];
+  }
+  CHECK(balloon_sim_create_mesh(V, 6, inward, 8, opts, &sim) == BALLOON_INVALID_INPUT);
+  CHECK(strstr(balloon_last_error(), "counter-clockwise") != NULL);
+  /* Options that would change the arrays or choose a model for another mesh are refused. */
+  CHECK(balloon_sim_create_mesh(V, 6, F, 8, "{\"solver\": {\"tolerance\": 0.05}}", &sim) == BALLOON_INVALID_INPUT);
+  CHECK(strstr(balloon_last_error(), "tolerance") != NULL);
+  CHECK(balloon_sim_create_mesh(V, 6, F, 8, "{\"envelope\": {\"subdivide\": 1}}", &sim) == BALLOON_INVALID_INPUT);
+  CHECK(strstr(balloon_last_error(), "subdivide") != NULL);
+  CHECK(balloon_sim_create_mesh(V, 6, F, (size_t)1 << 40, opts, &sim) == BALLOON_INVALID_INPUT);
+  CHECK(strstr(balloon_last_error(), "over the limits") != NULL);
+}
+
+/* The air model's range: a start outside it is bad input; leaving it while stepping is
+ * BALLOON_OUT_OF_MODEL_RANGE, with the state readable. */
+static void out_of_range(void) {
+  balloon_sim* sim = (balloon_sim*)1;
+  CHECK(balloon_sim_create_json("{\"ambient\": {\"model\": \"standard_atmosphere\"},"
+                                " \"envelope\": {\"position\": [0, 0, 200000]}}",
+                                &sim) == BALLOON_INVALID_INPUT);
+  CHECK(sim == NULL);
+  /* A heavy envelope with no inflow, 1 m above the atmosphere's floor at -5 km, falls out of it. */
+  CHECK(balloon_sim_create_json("{\"ambient\": {\"model\": \"standard_atmosphere\"},"
+                                " \"envelope\": {\"mesh\": \"icosphere:1\", \"mass\": 2.0, \"position\": [0, 0, -4999]},"
+                                " \"gas\": {\"inflow\": 0}, \"solver\": {\"integrator\": \"implicit_euler\", \"dt\": 0.01}}",
+                                &sim) == BALLOON_OK);
+  if (!sim) {
+    fprintf(stderr, "%s\n", balloon_last_error());
+    return;
+  }
+  CHECK(balloon_sim_step(sim, 1000) == BALLOON_OUT_OF_MODEL_RANGE);
+  balloon_diagnostics d;
+  CHECK(balloon_sim_diagnostics(sim, &d) == BALLOON_OK);
+  CHECK(d.centroid[2] < -4999 && d.centroid[2] > -5001 && d.velocity[2] < 0);
+  balloon_sim_destroy(sim);
 }
 
 /* Two simulations on two threads at once give what one gives alone; errors stay per thread. */
@@ -222,7 +283,7 @@ static int run_thread(void* arg) {
   r->ok = balloon_sim_create_json(kScene, &sim) == BALLOON_OK && balloon_sim_step(sim, 80) == BALLOON_OK;
   balloon_diagnostics d;
   r->ok = r->ok && balloon_sim_diagnostics(sim, &d) == BALLOON_OK;
-  r->volume = d.volume;
+  r->volume = r->ok ? d.volume : -1.0;
   r->error_seen_here = balloon_last_error()[0] != '\0';
   balloon_sim_destroy(sim);
   return 0;
@@ -256,6 +317,7 @@ int main(void) {
   divergence();
   pop();
   own_mesh();
+  out_of_range();
   threads();
   printf("c_api_test: %d checks, %d failed\n", checks, failures);
   return failures == 0 && checks > 0 ? 0 : 1;

@@ -78,12 +78,24 @@ case "$mode" in
     bad=$(grep -rhoE '^#include <[^>]+>' "$prefix/include" | sort -u |
           grep -vE '<(Eigen/[A-Za-z]+|[a-z_]+|stddef\.h|stdint\.h|balloon/[a-z_/]+\.(hpp|h))>' || true)
     [ -z "$bad" ] || fail "public headers include $bad"
+    # Each installed header compiles on its own with the installed tree and Eigen alone (so a
+    # quoted include of an internal header, or a missing include, fails here).
+    (cd "$prefix/include" && find balloon -name '*.hpp' | sort) > "$work/headers.txt"
+    # (The grep above keeps CGAL and the other system headers out.)
+    xargs -P 2 -I{} sh -c 'printf "#include <%s>\n" "$1" |
+        c++ -std=c++17 -fsyntax-only -x c++ -I"$2" -isystem /usr/include/eigen3 - ||
+        { echo "$1 does not compile alone" >&2; exit 255; }' _ {} "$prefix/include" \
+        < "$work/headers.txt" || fail "a header does not compile on its own"
+    for std in c99 c11; do
+      printf '#include <balloon/balloon.h>\nint main(void) { return balloon_version() == 0; }\n' |
+        cc -std=$std -pedantic -Werror -Wall -Wextra -fsyntax-only -x c -I"$prefix/include" - || fail "balloon.h is not $std"
+    done
     # Every public header is in the umbrella header.
     for h in $(cd "$prefix/include" && find balloon -name '*.hpp' ! -name balloon.hpp | sort); do
       grep -q "#include \"$h\"" "$prefix/include/balloon/balloon.hpp" || fail "balloon.hpp does not include $h"
     done
     # The C library exports the C interface and nothing else.
-    others=$(nm -D --defined-only "$prefix/lib/libballoon_c.so" | awk '$2 == "T" && $3 !~ /^balloon_/ {print $3}')
+    others=$(nm -D --defined-only "$prefix/lib/libballoon_c.so" | awk '$3 !~ /^balloon_/ && $3 != "" {print $2, $3}')
     [ -z "$others" ] || fail "libballoon_c.so exports $others"
     echo "install: $(find "$prefix" -type f | wc -l) files, $(nm -D --defined-only "$prefix/lib/libballoon_c.so" | awk '$2 == "T"' | wc -l) C functions exported"
     ;;
@@ -112,6 +124,24 @@ case "$mode" in
     cmake --build "$work/build" > "$work/build.log" || { cat "$work/build.log"; fail "build"; }
     "$work/build/rise_c" "$work/scene.json" 200 > "$work/out.txt"
     compare "$work/out.txt"
+    # A C and C++ project that asks for the C component alone needs none of the C++ dependencies
+    # (here assimp is made unfindable); without COMPONENTS it would look for them.
+    mkdir -p "$work/component"
+    cp "$src/examples/c/rise.c" "$work/component/"
+    printf 'cmake_minimum_required(VERSION 3.22)\nproject(component LANGUAGES C CXX)\n%s\nadd_executable(rise_c rise.c)\ntarget_link_libraries(rise_c PRIVATE balloon::balloon_c)\n' \
+      'find_package(balloon 0.2 CONFIG REQUIRED ${BALLOON_COMPONENTS})' > "$work/component/CMakeLists.txt"
+    configure "$work/component" "$work/component/b" -DCMAKE_DISABLE_FIND_PACKAGE_assimp=ON "-DBALLOON_COMPONENTS=COMPONENTS;C" \
+      > "$work/component/c.log" 2>&1 || { cat "$work/component/c.log"; fail "COMPONENTS C needed the C++ dependencies"; }
+    cmake --build "$work/component/b" > "$work/component/build.log" || { cat "$work/component/build.log"; fail "build"; }
+    if configure "$work/component" "$work/component/b2" -DCMAKE_DISABLE_FIND_PACKAGE_assimp=ON > "$work/component/cxx.log" 2>&1; then
+      fail "without COMPONENTS a C++ project found balloon with assimp disabled (the check above proves nothing)"
+    fi
+    # pkg-config for C: balloon_c.pc
+    flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs balloon_c)
+    # shellcheck disable=SC2086
+    cc -std=c11 "$src/examples/c/rise.c" -o "$work/rise_pc" $flags -Wl,-rpath,"$prefix/lib"
+    "$work/rise_pc" "$work/scene.json" 200 > "$work/out_pc.txt"
+    compare "$work/out_pc.txt"
     ;;
   pkgconfig)
     scene

@@ -105,7 +105,10 @@ class Simulation {
   Simulation(EnvelopeModel envelope, Gas gas, Environment environment, SimulationOptions options,
              const Eigen::Vector3d& position = Eigen::Vector3d::Zero());
   ~Simulation();
+  /// Moves keep the state (behind a pointer): a moved-from Simulation may only be destroyed or
+  /// assigned to.
   Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
 
   /// Replaces the drag-area method (default: equal-volume sphere).
   void set_drag_area(std::unique_ptr<DragAreaMethod> method);
