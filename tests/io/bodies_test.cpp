@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "support/files.hpp"
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
@@ -22,6 +23,9 @@
 using namespace balloon;
 namespace fs = std::filesystem;
 
+using balloon::test::scratch_dir;
+using balloon::test::slurp;
+
 namespace {
 std::string refusal(const std::string& text, const std::string& name = "bodies.json") {
   try {
@@ -30,20 +34,6 @@ std::string refusal(const std::string& text, const std::string& name = "bodies.j
     return std::string(e.what());
   }
   return std::string("(accepted)");
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("balloon_bodies_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 const char* const kTwo = R"({
@@ -173,7 +163,7 @@ TEST_CASE("Bad bodies and connections are refused with the file, the key path an
 TEST_CASE("A run with several bodies writes each body's summary, a column set per body and one frame of all",
           "[scene][runner][bodies]") {
   const Scene s = parse_scene(kTwo, "pair.json");
-  const fs::path out = scratch("run");
+  const fs::path out = scratch_dir("bodies_run");
   RunOptions o;
   o.out_dir = out.string();
   const RunSummary r = run_scene(s, o);
@@ -246,7 +236,7 @@ TEST_CASE("Frames of several bodies: PLY gets a body per vertex, OBJ one group p
   Eigen::VectorXi body(V.rows());
   body.head(a.num_vertices()).setZero();
   body.tail(b.num_vertices()).setOnes();
-  const fs::path dir = scratch("export");
+  const fs::path dir = scratch_dir("bodies_export");
   for (MeshFormat f : {MeshFormat::PlyBinary, MeshFormat::PlyAscii, MeshFormat::Obj}) {
     ExportOptions o;
     o.format = f;
@@ -303,7 +293,7 @@ TEST_CASE("Frames of several bodies: PLY gets a body per vertex, OBJ one group p
 }
 
 TEST_CASE("A run with bodies names the body whose set-up fails, and refuses a tolerance", "[scene][runner][bodies]") {
-  const fs::path out = scratch("refused");
+  const fs::path out = scratch_dir("bodies_refused");
   RunOptions o;
   o.out_dir = out.string();
   Scene s = parse_scene(R"({"bodies": [{"gas": {"inflow": 0, "fill": {"moles": 1}}},

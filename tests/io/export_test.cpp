@@ -1,3 +1,4 @@
+#include "support/files.hpp"
 #include "balloon/io/export.hpp"
 
 #include <catch2/catch.hpp>
@@ -15,14 +16,10 @@
 using namespace balloon;
 namespace fs = std::filesystem;
 
-namespace {
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("balloon_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using balloon::test::scratch_dir;
+using balloon::test::slurp;
 
+namespace {
 Vertices deformed_sphere(const TriMesh& m) {
   // A non-trivial deformation with full-precision coordinates, far from the origin.
   Vertices X = m.V();
@@ -33,12 +30,6 @@ Vertices deformed_sphere(const TriMesh& m) {
   return X;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 TEST_CASE("Export then import gives the same V and F: binary PLY exactly, ASCII to 1e-12", "[export]") {

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "support/files.hpp"
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
@@ -30,21 +31,10 @@
 using namespace balloon;
 namespace fs = std::filesystem;
 
+using balloon::test::scratch_dir;
+using balloon::test::slurp;
+
 namespace {
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("balloon_formats_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// A Point Cache 2 file, parsed here from its bytes (the layout of Blender's MOD_meshcache_pc2).
 struct Pc2 {
@@ -178,7 +168,7 @@ TEST_CASE("A VTU file reads back through balloon's reader: points exactly, trian
   Eigen::VectorXd strain = Eigen::VectorXd::LinSpaced(X.rows(), 0.0, 0.731);
   Vertices vel = X.array() * 0.5 - 3.0;
   Eigen::VectorXi body = Eigen::VectorXi::Zero(X.rows());
-  const fs::path dir = scratch("vtu");
+  const fs::path dir = scratch_dir("formats_vtu");
   ExportOptions o;
   o.format = mesh_format_for("x.vtu");
   o.vertex_strain = &strain;
@@ -258,7 +248,7 @@ TEST_CASE("The VTU reader takes ASCII arrays and quads, and refuses compressed, 
              Catch::StartsWith("f.vtu: DataArray 't' is not closed by </DataArray>"));
   // a binary array cut short
   const TriMesh m = icosphere(0, 1.0);
-  const fs::path dir = scratch("vtu_bad");
+  const fs::path dir = scratch_dir("formats_vtu_bad");
   ExportOptions o;
   o.format = MeshFormat::Vtu;
   write_mesh((dir / "b.vtu").string(), m.V(), m.F(), o);
@@ -282,7 +272,7 @@ TEST_CASE("A GLB file reads back through balloon's importer: vertices to float p
   body.head(a.num_vertices()).setZero();
   body.tail(b.num_vertices()).setOnes();
   Eigen::VectorXd strain = Eigen::VectorXd::LinSpaced(X.rows(), 0, 1);
-  const fs::path dir = scratch("glb");
+  const fs::path dir = scratch_dir("formats_glb");
   ExportOptions o;
   o.format = MeshFormat::Glb;
   o.vertex_body = &body;
@@ -325,7 +315,7 @@ TEST_CASE("A GLB file reads back through balloon's importer: vertices to float p
 }
 
 TEST_CASE("A pc2 run holds every frame: its samples are the PLY frames of the same run, envelope.obj the first", "[runner][formats][pc2]") {
-  const fs::path ply = scratch("pc2_ply"), pc2 = scratch("pc2");
+  const fs::path ply = scratch_dir("formats_pc2_ply"), pc2 = scratch_dir("formats_pc2");
   const RunSummary rp = run(kShort, ply, "ply");
   const RunSummary rc = run(kShort, pc2, "pc2");
   REQUIRE(rp.frames == 6);
@@ -356,7 +346,7 @@ TEST_CASE("A pc2 run holds every frame: its samples are the PLY frames of the sa
 }
 
 TEST_CASE("A run that pops mid-way keeps every pc2 sample's point count and order, its last samples the popped shape", "[runner][formats][pc2]") {
-  const fs::path ply = scratch("pop_ply"), pc2 = scratch("pop_pc2");
+  const fs::path ply = scratch_dir("formats_pop_ply"), pc2 = scratch_dir("formats_pop_pc2");
   const RunSummary rp = run(kPops, ply, "ply");
   const RunSummary rc = run(kPops, pc2, "pc2");
   REQUIRE(rc.pop.has_value());
@@ -383,7 +373,7 @@ TEST_CASE("A run that pops mid-way keeps every pc2 sample's point count and orde
 }
 
 TEST_CASE("Several bodies: vtu, pc2 and glb frames hold every body, in the PLY frames' vertex order", "[runner][formats][bodies]") {
-  const fs::path ply = scratch("two_ply"), vtu = scratch("two_vtu"), pc2 = scratch("two_pc2"), glb = scratch("two_glb");
+  const fs::path ply = scratch_dir("formats_two_ply"), vtu = scratch_dir("formats_two_vtu"), pc2 = scratch_dir("formats_two_pc2"), glb = scratch_dir("formats_two_glb");
   const RunSummary rp = run(kTwo, ply, "ply");
   REQUIRE(rp.frames == 4);
   CHECK(run(kTwo, vtu, "vtu").frames == rp.frames);
@@ -420,7 +410,7 @@ TEST_CASE("frames.pc2 and frames.pvd are whole when a run is interrupted or dive
     "solver": {"duration": 10}, "output": {"frame_every": 7, "frame_format": "FORMAT"}})";
   for (const std::string format : {"pc2", "vtu"}) {
     DYNAMIC_SECTION("interrupted " << format) {
-      const fs::path out = scratch("stop_" + format);
+      const fs::path out = scratch_dir("formats_stop_" + format);
       std::atomic<bool> stop{false};
       RunOptions o;
       o.stop = &stop;
@@ -454,7 +444,7 @@ TEST_CASE("frames.pc2 and frames.pvd are whole when a run is interrupted or dive
   SECTION("diverged pc2") {
     const char* const kExplode = R"({"envelope": {"mesh": "icosphere:2"}, "gas": {"inflow": 0, "fill": {"overpressure": 2000}},
       "solver": {"integrator": "explicit_euler", "dt": 0.002, "duration": 1.0}, "output": {"frame_every": 2, "frame_format": "FORMAT"}})";
-    const fs::path out = scratch("diverged");
+    const fs::path out = scratch_dir("formats_diverged");
     const RunSummary r = run(kExplode, out, "pc2");
     CHECK(r.status == "diverged");
     REQUIRE(r.frames >= 2);
@@ -468,7 +458,7 @@ TEST_CASE("frames.pc2 and frames.pvd are whole when a run is interrupted or dive
 
 TEST_CASE("FrameWriter refuses a frame of another vertex count and leaves the cache whole", "[formats][pc2]") {
   const TriMesh m = icosphere(0, 1.0);
-  const fs::path dir = scratch("writer");
+  const fs::path dir = scratch_dir("formats_writer");
   {
     FrameWriter w(dir.string(), FrameFormat::Pc2, m.num_vertices(), m.F());
     Frame f;
@@ -496,7 +486,7 @@ TEST_CASE("FrameWriter refuses a frame of another vertex count and leaves the ca
   CHECK((c.frames[1] - 2.0 * m.V()).cwiseAbs().maxCoeff() < 1e-6);
   CHECK(listing(dir) == std::vector<std::string>{"envelope.obj", "frames.pc2"});
   // Destroyed without finish(): the cache's temporary file goes, nothing is left half-written.
-  const fs::path dir2 = scratch("writer_unfinished");
+  const fs::path dir2 = scratch_dir("formats_writer_unfinished");
   {
     FrameWriter w(dir2.string(), FrameFormat::Pc2, m.num_vertices(), m.F());
     Frame f;
@@ -512,7 +502,7 @@ TEST_CASE("FrameWriter refuses a frame of another vertex count and leaves the ca
 TEST_CASE("Fuzz-style: mutated VTU files parse index-valid or are refused with a printable message", "[reader][formats][vtu][fuzz]") {
   // Seeds: a balloon frame (base64 binary, two pieces' worth of data in one) and an ASCII file.
   const TriMesh m = icosphere(1, 1.0);
-  const fs::path dir = scratch("vtu_fuzz");
+  const fs::path dir = scratch_dir("formats_vtu_fuzz");
   Eigen::VectorXd strain = Eigen::VectorXd::Constant(m.num_vertices(), 0.25);
   ExportOptions o;
   o.format = MeshFormat::Vtu;

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "support/files.hpp"
 #include "balloon/errors.hpp"
 #include "balloon/geometry/weld.hpp"
 #include "balloon/io/mesh_reader.hpp"
@@ -17,14 +18,10 @@
 using namespace balloon;
 namespace fs = std::filesystem;
 
-namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using balloon::test::scratch_dir;
+using balloon::test::slurp;
 
+namespace {
 std::vector<fs::path> inputs(const std::string& kind) {
   std::vector<fs::path> out;
   for (const char* dir : {"seeds", "regressions"}) {
