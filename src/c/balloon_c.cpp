@@ -4,7 +4,6 @@
 #include "balloon/balloon.h"
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <cstring>
 #include <deque>
 #include <exception>
@@ -13,6 +12,7 @@
 #include <utility>
 
 #include "balloon/errors.hpp"
+#include "balloon/geometry/measures.hpp"
 #include "balloon/io/import.hpp"
 #include "balloon/io/mesh_reader.hpp"
 #include "balloon/io/model_selection.hpp"
@@ -318,17 +318,7 @@ balloon_status balloon_sim_normals(const balloon_sim* sim, double* xyz, size_t c
     const balloon::Vertices& X = sim->sim.positions();
     need_capacity("balloon_sim_normals", capacity, static_cast<std::size_t>(X.rows()) * 3, "doubles",
                   "3 x balloon_sim_vertex_count");
-    const balloon::Faces& F = sim->sim.envelope().rest.F();
-    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(X.rows(), 3);
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      const Eigen::RowVector3d a = X.row(F(f, 0));
-      const Eigen::RowVector3d n = (X.row(F(f, 1)) - a).cross(X.row(F(f, 2)) - a);  // 2 A_f n_f
-      for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
-    }
-    for (Eigen::Index i = 0; i < N.rows(); ++i) {
-      const double len = N.row(i).norm();
-      if (len > 0) N.row(i) /= len;
-    }
+    const Eigen::MatrixXd N = balloon::vertex_normals(X, sim->sim.envelope().rest.F());
     return copy_rows("balloon_sim_normals", N, xyz, capacity);
   });
 }

@@ -91,4 +91,18 @@ Eigen::VectorXd vertex_max_of_edges(const TriMesh& mesh, const Eigen::VectorXd& 
 
 Eigen::Vector3d volume_centroid(const Vertices& V, const Faces& F) { return measure(V, F).centroid; }
 
+Eigen::MatrixXd vertex_normals(const Vertices& V, const Faces& F) {
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0));
+    const Eigen::RowVector3d n = (V.row(F(f, 1)) - a).cross(V.row(F(f, 2)) - a);  // 2 A_f n_f
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
+  }
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double len = N.row(i).norm();
+    if (len > 0) N.row(i) /= len;
+  }
+  return N;
+}
+
 }  // namespace balloon

@@ -1,6 +1,5 @@
 #include "balloon/io/export.hpp"
 
-#include <Eigen/Geometry>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -70,7 +69,7 @@ std::string obj_text(const Vertices& V, const Faces& F, const ExportOptions& o) 
 std::string ply_bytes(const Vertices& V, const Faces& F, const ExportOptions& o) {
   const bool binary = o.format == MeshFormat::PlyBinary;
   Eigen::MatrixXd N;
-  if (o.normals) N = detail::vertex_normals(V, F);
+  if (o.normals) N = vertex_normals(V, F);
   std::string s = "ply\nformat ";
   s += binary ? "binary_little_endian 1.0\n" : "ascii 1.0\n";
   s += "comment written by balloon\n";
@@ -117,20 +116,6 @@ std::string ply_bytes(const Vertices& V, const Faces& F, const ExportOptions& o)
 }
 
 }  // namespace
-
-Eigen::MatrixXd detail::vertex_normals(const Vertices& V, const Faces& F) {
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const Eigen::RowVector3d a = V.row(F(f, 0));
-    const Eigen::RowVector3d n = (V.row(F(f, 1)) - a).cross(V.row(F(f, 2)) - a);  // 2 A_f n_f
-    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
-  }
-  for (Eigen::Index i = 0; i < V.rows(); ++i) {
-    const double len = N.row(i).norm();
-    if (len > 0) N.row(i) /= len;
-  }
-  return N;
-}
 
 AtomicWriter::AtomicWriter(std::string path) : path_(std::move(path)) {
   namespace fs = std::filesystem;

@@ -10,6 +10,7 @@
 
 #include "balloon/errors.hpp"
 #include "balloon/io/render.hpp"
+#include "balloon/geometry/measures.hpp"
 #include "io/mesh_formats.hpp"
 
 namespace balloon::detail {

@@ -12,9 +12,6 @@
 
 namespace balloon::detail {
 
-/// Area-weighted unit vertex normals of (V, F) (zero where the faces around a vertex cancel).
-Eigen::MatrixXd vertex_normals(const Vertices& V, const Faces& F);
-
 /// A VTK XML UnstructuredGrid of (V, F) with the point data of `options` (export.hpp, Vtu).
 /// Preconditions: write_mesh's checks passed (indices, sizes).
 std::string vtu_bytes(const Vertices& V, const Faces& F, const ExportOptions& options);

@@ -104,3 +104,19 @@ TEST_CASE("The area vector of a closed mesh vanishes and flipping negates the vo
   const double octagon = 0.5 * 8 * std::sin(2 * 3.14159265358979323846 / 8);
   CHECK(av.z() == Approx(octagon).epsilon(1e-14));
 }
+
+TEST_CASE("Vertex normals of an octahedron point along its vertices, and are unit", "[measures]") {
+  // By symmetry each vertex normal of the regular octahedron is its position over its radius.
+  Vertices V(6, 3);
+  V << 2, 0, 0, -2, 0, 0, 0, 2, 0, 0, -2, 0, 0, 0, 2, 0, 0, -2;
+  Faces F(8, 3);
+  F << 0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5;
+  const Eigen::MatrixXd N = vertex_normals(V, F);
+  REQUIRE(N.rows() == 6);
+  for (Eigen::Index i = 0; i < 6; ++i)
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(N(i, k) - V(i, k) / 2) <= 1e-15);
+  // Reversed winding turns every normal inward.
+  const Faces R = F.rowwise().reverse();
+  const Eigen::MatrixXd M = vertex_normals(V, R);
+  CHECK((M + N).norm() < 1e-14);
+}

@@ -41,6 +41,10 @@ struct MeshMeasures {
 };
 MeshMeasures measure(const Vertices& V, const Faces& F);
 
+/// Area-weighted unit vertex normals of (V, F), #V by 3: Σ over a vertex's faces of their
+/// (x1 − x0) × (x2 − x0), normalised (zero where the faces around a vertex cancel).
+Eigen::MatrixXd vertex_normals(const Vertices& V, const Faces& F);
+
 /// Engineering strain (L − L0) / L0 of every edge of `mesh` (rest lengths L0) at positions X
 /// (#V by 3). Returns #E values. Precondition: X has mesh.num_vertices() rows.
 Eigen::VectorXd edge_strains(const TriMesh& mesh, const Vertices& X);
