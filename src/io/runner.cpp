@@ -75,6 +75,8 @@ bool detail::record_failure(RunSummary& s, const std::exception& e, double time,
   return dynamic_cast<const IoError*>(&e) != nullptr;
 }
 
+std::string detail::pop_event_json(const PopEvent& pop) { return pop_json(pop).dump(); }
+
 std::string detail::summary_json(const RunSummary& s) {
   nlohmann::json j;
   j["status"] = s.status;

@@ -14,6 +14,10 @@ namespace detail {
 /// summary.json's text for a run (with `bodies` when the run had several).
 std::string summary_json(const RunSummary& summary);
 
+/// summary.json's "pop" of a run as JSON text: its time, edge, triangle, position, stretch and
+/// strain (what the Python module's pop_event is, parsed).
+std::string pop_event_json(const PopEvent& pop);
+
 /// Records a run that stopped after its start on `e` (anything but SolverDiverged): status
 /// "failed", the message with where it stopped (`time`, `steps` of `total_steps`) and, for an
 /// OutOfModelRange, what to do (`fix`). Returns whether writing an output was what failed.

@@ -37,6 +37,7 @@
 #include "balloon/io/scene.hpp"
 #include "balloon/physics/simulation.hpp"
 #include "balloon/version.hpp"
+#include "io/runner_internal.hpp"
 
 namespace py = pybind11;
 
@@ -135,14 +136,7 @@ py::dict diagnostics_dict(const Diagnostics& d) {
 
 py::object pop_dict(const std::optional<PopEvent>& pop) {
   if (!pop) return py::none();
-  py::dict r;  // the keys of summary.json's "pop"
-  r["time"] = pop->time;
-  r["edge"] = pop->edge;
-  r["triangle"] = pop->triangle;
-  r["position"] = vec3(pop->position);
-  r["stretch"] = pop->stretch;
-  r["strain"] = pop->strain;
-  return r;
+  return json_loads(detail::pop_event_json(*pop));  // summary.json's "pop", key for key
 }
 
 py::dict model_dict(const ModelChoice& m) {

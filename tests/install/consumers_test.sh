@@ -57,6 +57,14 @@ configure() {  # configure SOURCE BUILD [cmake args]: a consumer project against
   cmake -S "$s" -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" "$@"
 }
 
+build_project() {  # build_project SOURCE BUILD [cmake args]: configure and build, logs shown on failure
+  local s=$1 b=$2
+  shift 2
+  mkdir -p "$b"
+  configure "$s" "$b" "$@" > "$b.configure.log" 2>&1 || { cat "$b.configure.log"; fail "configure $s"; }
+  cmake --build "$b" > "$b.build.log" 2>&1 || { cat "$b.build.log"; fail "build $s"; }
+}
+
 [ -d "$prefix" ] || [ "$mode" = install ] || fail "no installed tree at $prefix (the install entry runs first)"
 rm -rf "$work"
 mkdir -p "$work"
@@ -102,8 +110,7 @@ case "$mode" in
   cpp)
     scene
     cli_reference
-    configure "$src/examples/cpp" "$work/build" > "$work/configure.log" || { cat "$work/configure.log"; fail "configure"; }
-    cmake --build "$work/build" > "$work/build.log" || { cat "$work/build.log"; fail "build"; }
+    build_project "$src/examples/cpp" "$work/build"
     "$work/build/rise" "$work/scene.json" 200 > "$work/out.txt"
     compare "$work/out.txt"
     # The version file: 0.2 is found, 0.3 and 0.1 are not (0.x minor versions are not compatible).
@@ -120,8 +127,7 @@ case "$mode" in
   c)
     scene
     cli_reference
-    configure "$src/examples/c" "$work/build" > "$work/configure.log" || { cat "$work/configure.log"; fail "configure"; }
-    cmake --build "$work/build" > "$work/build.log" || { cat "$work/build.log"; fail "build"; }
+    build_project "$src/examples/c" "$work/build"
     "$work/build/rise_c" "$work/scene.json" 200 > "$work/out.txt"
     compare "$work/out.txt"
     # A C and C++ project that asks for the C component alone needs none of the C++ dependencies
@@ -130,9 +136,8 @@ case "$mode" in
     cp "$src/examples/c/rise.c" "$work/component/"
     printf 'cmake_minimum_required(VERSION 3.22)\nproject(component LANGUAGES C CXX)\n%s\nadd_executable(rise_c rise.c)\ntarget_link_libraries(rise_c PRIVATE balloon::balloon_c)\n' \
       'find_package(balloon 0.2 CONFIG REQUIRED ${BALLOON_COMPONENTS})' > "$work/component/CMakeLists.txt"
-    configure "$work/component" "$work/component/b" -DCMAKE_DISABLE_FIND_PACKAGE_assimp=ON "-DBALLOON_COMPONENTS=COMPONENTS;C" \
-      > "$work/component/c.log" 2>&1 || { cat "$work/component/c.log"; fail "COMPONENTS C needed the C++ dependencies"; }
-    cmake --build "$work/component/b" > "$work/component/build.log" || { cat "$work/component/build.log"; fail "build"; }
+    # (a configure failure here means COMPONENTS C needed the C++ dependencies)
+    build_project "$work/component" "$work/component/b" -DCMAKE_DISABLE_FIND_PACKAGE_assimp=ON "-DBALLOON_COMPONENTS=COMPONENTS;C"
     if configure "$work/component" "$work/component/b2" -DCMAKE_DISABLE_FIND_PACKAGE_assimp=ON > "$work/component/cxx.log" 2>&1; then
       fail "without COMPONENTS a C++ project found balloon with assimp disabled (the check above proves nothing)"
     fi
@@ -196,8 +201,7 @@ PY
     cat "$work/py.txt"
     grep -qE '^\(642, 3\) t 1\.000 s, volume 0\.[0-9]{5} m\^3' "$work/py.txt" || fail "the Python snippet printed something else"
     for lang in cpp c; do
-      configure "$work/$lang" "$work/$lang/build" > "$work/$lang/configure.log" || { cat "$work/$lang/configure.log"; fail "configure $lang"; }
-      cmake --build "$work/$lang/build" > "$work/$lang/build.log" || { cat "$work/$lang/build.log"; fail "build $lang"; }
+      build_project "$work/$lang" "$work/$lang/build"
       (cd "$src" && "$work/$lang/build/app") > "$work/$lang/out.txt" || fail "the $lang snippet exited $?"
       cat "$work/$lang/out.txt"
       # 500 steps of the party balloon's 2 ms: t = 1 s, before it pops (3.18 s).
