@@ -93,6 +93,7 @@ add_library(balloon_io STATIC
   src/io/export.cpp
   src/io/vtu.cpp
   src/io/glb.cpp
+  src/io/frame_format.cpp
   src/io/frame_writers.cpp
   src/io/scene.cpp
   src/io/scene_mesh.cpp

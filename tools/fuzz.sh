@@ -14,8 +14,9 @@ flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
 common=("$root/src/errors.cpp" "$root/src/geometry/tri_mesh.cpp")
 echo "fuzz: building targets with $CXX"
 "$CXX" "${flags[@]}" "$root/tests/fuzz/fuzz_mesh.cpp" "$root/src/io/mesh_reader.cpp" "$root/src/io/assimp_reader.cpp" \
-  "$root/src/geometry/weld.cpp" "${common[@]}" -lassimp -o "$out/fuzz_mesh" &
-"$CXX" "${flags[@]}" "$root/tests/fuzz/fuzz_scene.cpp" "$root/src/io/scene.cpp" "$root/src/physics/membrane.cpp" "${common[@]}" -o "$out/fuzz_scene" &
+  "$root/src/io/vtu.cpp" "$root/src/geometry/weld.cpp" "${common[@]}" -lassimp -o "$out/fuzz_mesh" &
+"$CXX" "${flags[@]}" "$root/tests/fuzz/fuzz_scene.cpp" "$root/src/io/scene.cpp" "$root/src/io/frame_format.cpp" \
+  "$root/src/physics/membrane.cpp" "${common[@]}" -o "$out/fuzz_scene" &
 wait
 status=0
 for target in mesh scene; do

@@ -31,6 +31,7 @@
 #include "balloon/io/check_report.hpp"
 #include "balloon/io/equilibrium_report.hpp"
 #include "balloon/io/export.hpp"
+#include "balloon/io/frame_format.hpp"
 #include "balloon/io/frame_writers.hpp"
 #include "balloon/io/import.hpp"
 #include "balloon/io/mesh_reader.hpp"

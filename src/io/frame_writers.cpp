@@ -16,9 +16,6 @@
 namespace balloon {
 namespace {
 
-constexpr FrameFormat kFormats[] = {FrameFormat::Ply, FrameFormat::PlyAscii, FrameFormat::Obj,
-                                    FrameFormat::Vtu, FrameFormat::Pc2,      FrameFormat::Glb};
-
 std::string number(double x) {
   char b[40];
   std::snprintf(b, sizeof b, "%.17g", x);
@@ -26,44 +23,6 @@ std::string number(double x) {
 }
 
 }  // namespace
-
-const char* frame_format_name(FrameFormat f) {
-  switch (f) {
-    case FrameFormat::Ply: return "ply";
-    case FrameFormat::PlyAscii: return "ply_ascii";
-    case FrameFormat::Obj: return "obj";
-    case FrameFormat::Vtu: return "vtu";
-    case FrameFormat::Pc2: return "pc2";
-    case FrameFormat::Glb: return "glb";
-  }
-  return "ply";
-}
-
-std::vector<std::string> frame_format_names() {
-  std::vector<std::string> names;
-  for (FrameFormat f : kFormats) names.emplace_back(frame_format_name(f));
-  return names;
-}
-
-FrameFormat parse_frame_format(const std::string& name) {
-  for (FrameFormat f : kFormats)
-    if (name == frame_format_name(f)) return f;
-  std::string list;
-  for (const std::string& n : frame_format_names()) list += (list.empty() ? "" : ", ") + n;
-  throw InvalidInput("\"" + printable(name, 40) + "\" is not a frame format; use one of " + list);
-}
-
-MeshFormat frame_mesh_format(FrameFormat f) {
-  switch (f) {
-    case FrameFormat::Ply: return MeshFormat::PlyBinary;
-    case FrameFormat::PlyAscii: return MeshFormat::PlyAscii;
-    case FrameFormat::Vtu: return MeshFormat::Vtu;
-    case FrameFormat::Glb: return MeshFormat::Glb;
-    case FrameFormat::Obj:
-    case FrameFormat::Pc2: return MeshFormat::Obj;
-  }
-  return MeshFormat::PlyBinary;
-}
 
 /// frames.pc2 while it grows: a hidden temporary file beside it whose header's sample count is
 /// patched after each sample is complete, renamed into place by commit().

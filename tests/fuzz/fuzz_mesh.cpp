@@ -1,4 +1,4 @@
-// libFuzzer target: mesh import from bytes. The first byte picks the format (obj, off, ply, stl);
+// libFuzzer target: mesh import from bytes. The first byte picks the format (obj, off, ply, stl, vtu);
 // the rest is the file. Any input must either parse or throw balloon::IoError: never crash, hang,
 // read out of bounds or allocate without bound, and a message must be printable ASCII (no byte of
 // the input reaches a terminal raw). A parsed soup then goes through triangulation and
@@ -13,8 +13,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  static const char* formats[] = {"obj", "off", "ply", "stl"};
-  const std::string format = formats[data[0] % 4];
+  static const char* formats[] = {"obj", "off", "ply", "stl", "vtu"};
+  const std::string format = formats[data[0] % 5];
   const std::string bytes(reinterpret_cast<const char*>(data + 1), size - 1);
   balloon::ReadLimits limits;
   limits.max_vertices = 100000;

@@ -62,13 +62,13 @@ std::string mutate(std::string seed, std::mt19937& rng) {
 
 TEST_CASE("Fuzz seeds and regressions: mesh bytes parse or are refused", "[fuzz]") {
   const auto files = inputs("mesh");
-  REQUIRE(files.size() >= 8);
-  static const char* formats[] = {"obj", "off", "ply", "stl"};
+  REQUIRE(files.size() >= 9);
+  static const char* formats[] = {"obj", "off", "ply", "stl", "vtu"};
   int parsed = 0;
   for (const fs::path& p : files) {
     const std::string data = slurp(p);
     if (data.empty()) continue;
-    const std::string format = formats[static_cast<unsigned char>(data[0]) % 4];
+    const std::string format = formats[static_cast<unsigned char>(data[0]) % 5];
     INFO(p.filename().string());
     try {
       ReadLimits limits;
@@ -80,7 +80,7 @@ TEST_CASE("Fuzz seeds and regressions: mesh bytes parse or are refused", "[fuzz]
     } catch (const IoError&) {
     }
   }
-  CHECK(parsed >= 8);  // every seed is a valid mesh
+  CHECK(parsed >= 9);  // every seed is a valid mesh
 }
 
 TEST_CASE("Fuzz seeds and regressions: scenes parse or are refused, and round-trip", "[fuzz]") {
@@ -101,13 +101,13 @@ TEST_CASE("Fuzz seeds and regressions: scenes parse or are refused, and round-tr
 // whatever its name, the message of every refusal is printable ASCII, so a crafted file cannot
 // put control sequences on the terminal that shows it.
 TEST_CASE("Fuzz-style: every refusal of random or mutated mesh bytes is printable ASCII", "[fuzz][printable]") {
-  static const char* formats[] = {"obj", "off", "ply", "stl"};
+  static const char* formats[] = {"obj", "off", "ply", "stl", "vtu"};
   const auto seeds = inputs("mesh");
   REQUIRE(seeds.size() >= 8);
   std::vector<std::pair<std::string, std::string>> bodies;  // format, bytes
   for (const fs::path& p : seeds) {
     const std::string data = slurp(p);  // the first byte picks the format, as for the fuzzer
-    if (data.size() > 1) bodies.emplace_back(formats[static_cast<unsigned char>(data[0]) % 4], data.substr(1));
+    if (data.size() > 1) bodies.emplace_back(formats[static_cast<unsigned char>(data[0]) % 5], data.substr(1));
   }
   // Token-shaped hostile text for every reader's quoting paths.
   using namespace std::string_literals;  // the literals keep their NUL bytes

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "balloon/io/export.hpp"
-#include "balloon/io/frame_writers.hpp"
+#include "balloon/io/frame_format.hpp"
 #include "balloon/io/import.hpp"
 #include "balloon/physics/atmosphere.hpp"
 #include "balloon/physics/envelope.hpp"
@@ -57,7 +57,7 @@ struct Scene {
 
   // output
   int frame_every = 0;                ///< write a mesh frame every N steps (0: none)
-  FrameFormat frame_format = FrameFormat::Ply;  ///< ply, ply_ascii, obj, vtu, pc2 or glb (frame_writers.hpp)
+  FrameFormat frame_format = FrameFormat::Ply;  ///< ply, ply_ascii, obj, vtu, pc2 or glb (frame_format.hpp)
   int series_every = 1;               ///< write a time-series row every N steps
   bool render = false;                ///< also draw every frame as a PNG (coloured by strain)
 
