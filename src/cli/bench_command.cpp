@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -186,6 +187,21 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
       study_mesh_types(a->out);
       return kOk;
     };
+  });
+  auto ec = std::make_shared<EnvelopeCostArgs>();
+  if (const char* real = std::getenv("BALLOON_REAL_MESHES")) ec->real_dir = real;
+  else ec->real_dir = "../shared/meshes/real";
+  CLI::App* env = cmd->add_subcommand("envelopes", "Cost of a step on every mesh against the icosphere's (Newton, CG, ms per step and per vertex)");
+  env->add_option("meshes", ec->meshes, "Mesh files or icosphere:L (default: icosphere:3, meshes/ and the real corpus)");
+  env->add_option("--material", ec->material, "springs or neo_hookean")->capture_default_str();
+  env->add_option("--integrator", ec->integrator, "Integrator")->capture_default_str();
+  env->add_option("--dt", ec->dt, "Time step, s")->capture_default_str()->check(CLI::PositiveNumber);
+  env->add_option("--steps", ec->steps, "Steps per run")->capture_default_str()->check(CLI::Range(1, 100000));
+  env->add_option("--repeats", ec->repeats, "Runs per mesh (median)")->capture_default_str()->check(CLI::Range(1, 100));
+  env->add_option("--threads", ec->threads, "Threads (0: automatic)")->capture_default_str()->check(CLI::Range(0, 64));
+  env->add_option("--csv", ec->csv, "Also write the table as CSV here");
+  env->callback([ec, &run] {
+    run = [ec] { return study_envelope_cost(*ec); };
   });
   CLI::App* fail = cmd->add_subcommand("failures", "Where each method fails: one run per case (CSV)");
   fail->add_option("--out", a->out, "Folder for the CSV")->capture_default_str();

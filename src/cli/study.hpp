@@ -2,8 +2,10 @@
 // Private to the balloon binary: the speed-against-accuracy studies behind `balloon bench`.
 
 #include <string>
+#include <vector>
 
 #include "balloon/physics/envelope.hpp"
+#include "balloon/io/scene.hpp"
 
 namespace balloon::cli {
 
@@ -33,5 +35,28 @@ void study_mesh_types(const std::string& dir);
 void study_failures(const std::string& dir);
 
 void render_charts(const std::string& dir);
+
+/// What `balloon bench envelopes` measures.
+struct EnvelopeCostArgs {
+  std::vector<std::string> meshes;  ///< mesh files or "icosphere:L"; empty: icosphere:3, then every mesh in the folders below
+  std::string meshes_dir = "meshes";
+  std::string real_dir;             ///< the real corpus (../shared/meshes/real or $BALLOON_REAL_MESHES), or ""
+  std::string material = "springs";  ///< springs or neo_hookean
+  std::string integrator = "implicit_euler";
+  double dt = 0.002;
+  int steps = 150;
+  int repeats = 3;
+  int threads = 1;
+  std::string csv;  ///< also write the table here ("" : no)
+};
+
+/// The default scene on `mesh` (a file scaled to the volume of a sphere of radius 0.15 m, or an
+/// icosphere), with springs or a neo-Hookean membrane (μ = 4e5 Pa, H0 = 0.2 mm). Throws as
+/// scene_mesh does for a mesh that is not a valid envelope.
+Scene envelope_cost_scene(const std::string& mesh, const std::string& material);
+
+/// Cost per step (Newton and CG per step, ms per step, µs per vertex, ratio to the icosphere's)
+/// on each mesh that is a valid envelope, printed as a table (and as CSV when asked).
+int study_envelope_cost(const EnvelopeCostArgs& args);
 
 }  // namespace balloon::cli

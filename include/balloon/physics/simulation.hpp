@@ -139,8 +139,8 @@ class Simulation {
   std::string drag_method() const;
   long drag_requests() const;     ///< times the integrator asked for A⊥
   long drag_evaluations() const;  ///< times it was really computed
-  int implicit_newton_iterations() const;  ///< Newton iterations of the last implicit step
-  int implicit_cg_iterations() const;      ///< CG products of the last implicit step
+  int implicit_newton_iterations() const;  ///< Newton iterations of every implicit step so far
+  int implicit_cg_iterations() const;      ///< CG products of every implicit step so far
 
   /// True when the library was built with OpenMP, so `threads` > 1 really runs in parallel.
   static bool threads_available();
