@@ -107,7 +107,7 @@ TEST_CASE("Fuzz-style: every refusal of random or mutated mesh bytes is printabl
   std::vector<std::pair<std::string, std::string>> bodies;  // format, bytes
   for (const fs::path& p : seeds) {
     const std::string data = slurp(p);  // the first byte picks the format, as for the fuzzer
-    if (data.size() > 1) bodies.emplace_back(formats[static_cast<unsigned char>(data[0]) % 5], data.substr(1));
+    if (data.size() > 1) bodies.emplace_back(formats[static_cast<unsigned char>(data[0]) % (sizeof formats / sizeof formats[0])], data.substr(1));
   }
   // Token-shaped hostile text for every reader's quoting paths.
   using namespace std::string_literals;  // the literals keep their NUL bytes
@@ -118,8 +118,9 @@ TEST_CASE("Fuzz-style: every refusal of random or mutated mesh bytes is printabl
     bodies.emplace_back(format, t);
   static const char* names[] = {"mesh.obj", "evil\x1b[31m\r.obj", "\xff\xfe.ply"};
   std::mt19937 rng(1234);
-  std::uniform_int_distribution<int> pick(0, 3);
-  std::vector<long> refused(4, 0);  // per format
+  constexpr int kFormats = sizeof formats / sizeof formats[0];
+  std::uniform_int_distribution<int> pick(0, kFormats - 1);
+  std::vector<long> refused(kFormats, 0);  // per format
   for (int k = 0; k < 8000; ++k) {
     std::string format, bytes;
     if (k % 4 == 0) {
@@ -137,7 +138,7 @@ TEST_CASE("Fuzz-style: every refusal of random or mutated mesh bytes is printabl
       limits.max_vertices = limits.max_faces = 100000;
       parse_mesh(bytes, format, name, limits);
     } catch (const Error& e) {
-      ++refused[static_cast<size_t>(std::find(formats, formats + 4, format) - formats)];
+      ++refused[static_cast<size_t>(std::find(formats, formats + kFormats, format) - formats)];
       INFO(format << " input " << printable(bytes, 200));
       REQUIRE(test::printable_ascii(e.what()));
     }
