@@ -110,6 +110,8 @@ add_test(NAME cli.bad_input_unreadable COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/
 set_tests_properties(cli.bad_input_unreadable PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cli.faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh $<TARGET_FILE:balloon>)
 add_test(NAME cli.bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_cli_test.sh $<TARGET_FILE:balloon>)
+add_test(NAME cli.bench_envelopes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_envelopes_test.sh $<TARGET_FILE:balloon>
+  ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh $<TARGET_FILE:balloon>)
 set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)
 if(TARGET balloon_bullet_peer)
