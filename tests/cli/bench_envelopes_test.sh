@@ -5,7 +5,7 @@
 # as skipped with its defect.
 # Usage: bench_envelopes_test.sh /path/to/balloon SOURCE_DIR
 set -u
-balloon="$1"
+balloon="$(realpath "$1")"
 src="$2"
 fail=0
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
@@ -17,7 +17,7 @@ cp "$tmp/open.obj" "$tmp/meshes/open.obj"
 cp "$src/meshes/bear.obj" "$tmp/meshes/bear.obj"
 "$balloon" bench envelopes icosphere:2 "$src/meshes/bear.obj" --steps 3 --repeats 1 --csv "$tmp/t.csv" > "$tmp/out" 2>&1
 check runs test $? -eq 0
-check header head -1 "$tmp/t.csv" | grep -q '^mesh,vertices,newton_per_step,cg_per_step,wall_ms_per_step,cpu_ms_per_step,cpu_us_per_vertex,ratio_to_icosphere,diverged$'
+check header grep -qx 'mesh,vertices,newton_per_step,cg_per_step,wall_ms_per_step,cpu_ms_per_step,cpu_us_per_vertex,ratio_to_icosphere,diverged' "$tmp/t.csv"
 check two_rows test "$(wc -l < "$tmp/t.csv")" -eq 3
 check icosphere_162_vertices_ratio_1 awk -F, '$1 == "icosphere:2" { f = ($2 == 162 && $8 == 1) } END { exit !f }' "$tmp/t.csv"
 bear_vertices=$("$balloon" check "$src/meshes/bear.obj" 2>&1 | sed -n 's/.*size *\([0-9]*\) vertices.*/\1/p')
