@@ -43,7 +43,7 @@ def check(mesh, *, radius=1.0, weld=True, weld_tolerance=0.0, repair=None, keep_
     """Validate an envelope and measure it: the dict ``balloon check --json MESH`` prints.
 
     ``mesh`` is a mesh file (OBJ, PLY, STL, OFF natively; glTF and the rest through assimp) or
-    ``"icosphere:LEVEL"`` (0..6). The options are the command's flags: ``radius`` (--radius, of
+    ``"icosphere:LEVEL"`` (0..7). The options are the command's flags: ``radius`` (--radius, of
     an icosphere), ``weld=False`` (--no-weld), ``weld_tolerance`` (--weld-tolerance),
     ``repair`` ("degenerate", "stitch", "all", a comma-separated string or a list: --repair),
     ``keep_largest`` (--keep-largest), ``reader`` ("auto", "native", "assimp": --reader),

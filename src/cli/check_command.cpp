@@ -136,7 +136,7 @@ void add_check_command(CLI::App& app, std::function<int()>& run) {
       "with defects, 2 for bad arguments or an unreadable file.");
   cmd->add_option("mesh", args->mesh,
                   "Mesh file (OBJ, PLY, STL, OFF natively; glTF/GLB and the rest through assimp), "
-                  "or icosphere:LEVEL (0..6)")
+                  "or icosphere:LEVEL (0..7)")
       ->capture_default_str();
   cmd->add_option("--radius", args->radius, "Radius of an icosphere, m")
       ->capture_default_str()

@@ -85,7 +85,7 @@ int icosphere_spec_level(const std::string& spec) {
 TriMesh icosphere(int level, double radius) {
   if (level < 0 || level > kMaxIcosphereLevel) {
     throw InvalidInput("icosphere level " + std::to_string(level) + " is out of range: use 0.." +
-                       std::to_string(kMaxIcosphereLevel) + " (level 6 has 40962 vertices)");
+                       std::to_string(kMaxIcosphereLevel) + " (level 7 has 163842 vertices)");
   }
   if (!(radius > 0.0) || !std::isfinite(radius)) {
     throw InvalidInput("icosphere radius must be a positive finite number of metres, got " +

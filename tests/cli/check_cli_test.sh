@@ -60,7 +60,7 @@ else
   echo "ok   unchecked_no_claim"
 fi
 expect help_exit_status 0 "with --no-self-intersections: none among the" -- "$balloon" check --help
-expect level_out_of_range 2 "out of range: use 0\.\.6" -- "$balloon" check icosphere:9
+expect level_out_of_range 2 "out of range: use 0\.\.7" -- "$balloon" check icosphere:9
 expect bad_spec 2 "not a mesh spec" -- "$balloon" check icosphere:two
 expect bad_radius 2 "radius" -- "$balloon" check icosphere:2 --radius -1
 expect no_subcommand 2 "subcommand" -- "$balloon"

@@ -14,7 +14,7 @@ constexpr double kPi = 3.14159265358979323846;
 }
 
 TEST_CASE("Icosphere counts follow V = 10*4^L + 2, F = 2V - 4, E = 3V - 6", "[icosphere]") {
-  const int expected_vertices[] = {12, 42, 162, 642, 2562, 10242, 40962};
+  const int expected_vertices[] = {12, 42, 162, 642, 2562, 10242, 40962, 163842};
   for (int level = 0; level <= kMaxIcosphereLevel; ++level) {
     DYNAMIC_SECTION("level " << level) {
       const TriMesh m = icosphere(level, 1.0);
@@ -86,5 +86,5 @@ TEST_CASE("Icosphere rejects levels and radii out of range", "[icosphere]") {
   CHECK_THROWS_AS(icosphere(kMaxIcosphereLevel + 1, 1.0), InvalidInput);
   CHECK_THROWS_AS(icosphere(2, 0.0), InvalidInput);
   CHECK_THROWS_AS(icosphere(2, -1.0), InvalidInput);
-  CHECK_THROWS_WITH(icosphere(9, 1.0), Catch::Contains("0..6"));
+  CHECK_THROWS_WITH(icosphere(9, 1.0), Catch::Contains("0..7"));
 }

@@ -8,8 +8,8 @@
 
 namespace balloon {
 
-/// Largest icosphere level balloon builds (40962 vertices, 81920 faces).
-constexpr int kMaxIcosphereLevel = 6;
+/// Largest icosphere level balloon builds (163842 vertices, 327680 faces; level 6 has 40962).
+constexpr int kMaxIcosphereLevel = 7;
 
 /// Icosphere of the given level and radius, centred at the origin, outward oriented.
 ///

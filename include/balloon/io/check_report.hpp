@@ -45,7 +45,7 @@ struct CheckResult {
 };
 
 /// Checks `mesh`: a mesh file (imported by import_mesh with options.import) or icosphere:LEVEL.
-/// Throws InvalidInput for a bad spec (not icosphere:LEVEL with LEVEL 0..6, a radius that is not
+/// Throws InvalidInput for a bad spec (not icosphere:LEVEL with LEVEL 0..7, a radius that is not
 /// positive and finite) or, for a file, a repair that is none of the three, IoError when the file cannot be read (or has more faces than
 /// options.max_faces). A defective mesh is no error: the result says what is wrong.
 CheckResult check_mesh(const std::string& mesh, const CheckOptions& options = {});
