@@ -170,6 +170,7 @@ add_executable(balloon
   src/cli/bench_command.cpp
   src/cli/study.cpp
   src/cli/envelope_cost.cpp
+  src/cli/scaling.cpp
 )
 target_include_directories(balloon PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(balloon PRIVATE balloon_io balloon_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)

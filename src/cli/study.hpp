@@ -59,4 +59,39 @@ Scene envelope_cost_scene(const std::string& mesh, const std::string& material);
 /// on each mesh that is a valid envelope, printed as a table (and as CSV when asked).
 int study_envelope_cost(const EnvelopeCostArgs& args);
 
+/// What `balloon bench scaling` measures: ms per step and per simulated second against the
+/// icosphere level, per integrator, one thread (src/cli/scaling.cpp).
+struct ScalingArgs {
+  int min_level = 2, max_level = 7;
+  int repeats = 7;            ///< batches per row (median); fewer once a row has taken row_seconds
+  double row_seconds = 60;    ///< time budget of one row's batches, s (at least one batch)
+  double implicit_dt = 1.0 / 240;
+  std::string material = "springs";
+  std::string out = "docs/bench";
+  bool charts = true;
+};
+
+/// Runs it: prints the table and the per-vertex ratios to level 4's, writes OUT/scaling.csv and
+/// (with charts) OUT/scaling.png. Throws InvalidInput for levels out of range.
+int study_scaling(const ScalingArgs& args);
+
+/// What `balloon bench threads` measures: ms per step against the thread count on one level.
+struct ThreadsArgs {
+  int level = 6;
+  std::vector<int> threads = {1, 2, 4};
+  int repeats = 9;  ///< turns (each count one batch per turn; medians)
+  double implicit_dt = 1.0 / 240;
+  std::string material = "springs";
+  std::string out = "docs/bench";
+  bool charts = true;
+};
+
+/// Runs it: speed-up against the first count and the largest position difference from the
+/// first count's run (0 when the results do not depend on the thread count); writes
+/// OUT/threads.csv and (with charts) OUT/threads.png.
+int study_threads(const ThreadsArgs& args);
+
+/// Renders scaling.png and threads.png from the CSVs in `dir` that exist (gnuplot, pngcairo).
+void render_scaling_charts(const std::string& dir);
+
 }  // namespace balloon::cli

@@ -26,5 +26,23 @@ check stiff_implicit_runs bash -c "$(declare -f row); tmp='$tmp'; row 'stiff spr
 check slack_explicit_pops bash -c "$(declare -f row); tmp='$tmp'; row 'slack rest shape' symplectic_euler | grep -q ',popped,'"
 check slack_implicit_inflates bash -c "$(declare -f row); tmp='$tmp'; row 'slack rest shape' implicit_euler | grep -q ',ok,'"
 check step_runs quiet "$balloon" bench step --level 2 --repeats 1
+# bench scaling: one row per level and integrator, with the vertex counts of the levels, positive
+# finite timings, and a per-vertex ratio of 1 at the reference level (the smallest, below level 4)
+check scaling_runs quiet "$balloon" bench scaling --min-level 2 --max-level 3 --repeats 1 --out "$tmp/s"
+check scaling_png test -s "$tmp/s/scaling.png"
+check scaling_header bash -c "head -1 '$tmp/s/scaling.csv' | grep -qx 'level,vertices,integrator,threads,dt,dt_over_limit,batches,steps_per_batch,ms_per_step,ms_per_sim_second,us_per_vertex_step,per_vertex_ratio,ratio_level,newton_per_step,cg_per_step'"
+check scaling_rows awk -F, 'function pos(x) { return x ~ /^[0-9.]+(e[-+]?[0-9]+)?$/ && x + 0 > 0 }
+  NR > 1 { n++; seen[$1 "," $3] = 1
+    if (!pos($5) || !pos($9) || !pos($10) || !pos($11) || !pos($12)) bad = 1
+    if (($1 == 2 && $2 != 162) || ($1 == 3 && $2 != 642) || $13 != 2) bad = 1
+    if ($1 == 2 && ($12 < 0.999 || $12 > 1.001)) bad = 1
+    if ($3 == "implicit_euler" ? ($6 != 0 || $14 <= 0) : ($6 <= 0 || $6 > 1)) bad = 1 }
+  END { exit !(n == 8 && length(seen) == 8 && !bad) }' "$tmp/s/scaling.csv"
+check scaling_level_out_of_range bash -c "! '$balloon' bench scaling --max-level 8 --out '$tmp/s8' >/dev/null 2>&1 && ! test -e '$tmp/s8/scaling.csv'"
+# bench threads: the thread count changes no coordinate (fixed chunks), and 1 thread is the baseline
+check threads_runs quiet "$balloon" bench threads --level 2 --threads 1,2,3 --repeats 2 --out "$tmp/t"
+check threads_png test -s "$tmp/t/threads.png"
+check threads_identical awk -F, 'NR > 1 { n++; if ($11 != 0) bad = 1; if ($5 == 1 && $10 != 1) bad = 1; if (!($9 > 0)) bad = 1 }
+  END { exit !(n == 12 && !bad) }' "$tmp/t/threads.csv"
 check silhouette_runs quiet "$balloon" bench silhouette --level 2 --repeats 1
 exit $fail

@@ -1,0 +1,375 @@
+// `balloon bench scaling` and `balloon bench threads`: the cost of a step against the number of
+// vertices (icosphere levels), and against the number of threads on one level. The scene is
+// `bench step`'s: the study's party balloon filled to 2 × ambient, started at 1.01 × its static
+// shape (breathing), no gravity-free shortcuts: gravity, buoyancy and drag as in Environment{}.
+// Timings are medians of batches of steps in one process; this machine is shared, so read ratios
+// measured in one run.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "balloon/errors.hpp"
+#include "balloon/geometry/icosphere.hpp"
+#include "balloon/io/export.hpp"
+#include "balloon/physics/equilibrium.hpp"
+#include "balloon/physics/simulation.hpp"
+#include "cli/study.hpp"
+
+namespace balloon::cli {
+namespace {
+
+constexpr double kAmbient = 101325.0;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// One level's balloon: the envelope, its gas and the breathing start (1.01 × the static shape).
+struct LevelScene {
+  EnvelopeModel env;
+  Gas gas;
+  Vertices start;
+  double limit = 0;  // 2/ω_max at the start
+  double setup_seconds = 0;
+};
+
+LevelScene level_scene(int level, const std::string& material) {
+  const auto t0 = Clock::now();
+  LevelScene s{study_balloon(level, material), Gas{}, Vertices{}, 0, 0};
+  s.gas.moles = 2.0 * kAmbient * s.env.rest_volume / (kGasConstant * s.gas.temperature);
+  s.start = 1.01 * solve_equilibrium(s.env, s.gas, kAmbient).X;
+  SimulationOptions o;
+  Simulation probe(s.env, s.gas, Environment{}, o);
+  probe.set_state(s.start, Vertices::Zero(s.start.rows(), 3));
+  s.limit = probe.stability_limit();
+  s.setup_seconds = seconds_since(t0);
+  return s;
+}
+
+struct Method {
+  Integrator integrator;
+  double dt_factor;  // of the stability limit (explicit), or 0: implicit_dt
+  bool restart;      // every batch from the start state, at most 100 steps
+};
+
+/// Each integrator at the dt it needs: symplectic Euler and Verlet at 0.9 × 2/ω_max, implicit
+/// Euler at a fixed dt. Explicit Euler gains energy at every dt (it inverts this balloon within
+/// 250 steps at 0.1 × the limit): it runs `bench step`'s 0.05 × the limit, each batch of at most
+/// 100 steps from the start state, so its figures are the cost of its steps, not of a run it
+/// could finish.
+const Method kMethods[] = {{Integrator::ExplicitEuler, 0.05, true},
+                           {Integrator::SymplecticEuler, 0.9, false},
+                           {Integrator::VelocityVerlet, 0.9, false},
+                           {Integrator::ImplicitEuler, 0.0, false}};
+
+double method_dt(const Method& m, double limit, double implicit_dt) {
+  return m.dt_factor > 0 ? m.dt_factor * limit : implicit_dt;
+}
+
+Simulation make_sim(const LevelScene& s, Integrator integrator, double dt, int threads) {
+  SimulationOptions o;
+  o.integrator = integrator;
+  o.dt = dt;
+  o.edge_damping = 0.0005;
+  o.threads = threads;
+  Simulation sim(s.env, s.gas, Environment{}, o);
+  sim.set_state(s.start, Vertices::Zero(s.start.rows(), 3));
+  return sim;
+}
+
+/// Steps per timed batch: implicit Euler 24 steps (0.1 s at dt 1/240: a breathing balloon's
+/// settled and unsettled steps alike, as `bench step`), explicit steps as many as take about
+/// 0.1 s by the warm-up's cost (at least 10; at most 100 when each batch restarts).
+int batch_size(const Method& m, double warm_seconds_per_step) {
+  if (m.integrator == Integrator::ImplicitEuler) return 24;
+  return static_cast<int>(
+      std::clamp(std::ceil(0.1 / std::max(warm_seconds_per_step, 1e-7)), 10.0, m.restart ? 100.0 : 100000.0));
+}
+
+void restart(Simulation& sim, const LevelScene& s) { sim.set_state(s.start, Vertices::Zero(s.start.rows(), 3)); }
+
+struct Timed {
+  double ms = 0;            // per step, median of the batches
+  int batches = 0, batch = 0;
+  double newton = 0, cg = 0;  // per timed step (implicit)
+};
+
+/// Warm-up, then batches until `repeats` or (after at least one) `budget` seconds.
+Timed time_steps(Simulation& sim, const LevelScene& s, const Method& m, int repeats, double budget) {
+  const int warm = m.integrator == Integrator::ImplicitEuler ? 4 : 20;
+  auto t0 = Clock::now();
+  for (int k = 0; k < warm; ++k) sim.step();
+  Timed t;
+  t.batch = batch_size(m, seconds_since(t0) / warm);
+  const int n0 = sim.implicit_newton_iterations(), c0 = sim.implicit_cg_iterations();
+  std::vector<double> per_step;
+  const auto start = Clock::now();
+  while (static_cast<int>(per_step.size()) < repeats && (per_step.empty() || seconds_since(start) < budget)) {
+    if (m.restart) restart(sim, s);
+    t0 = Clock::now();
+    for (int k = 0; k < t.batch; ++k) sim.step();
+    per_step.push_back(seconds_since(t0) / t.batch);
+  }
+  t.batches = static_cast<int>(per_step.size());
+  t.ms = 1e3 * median(per_step);
+  const double steps = static_cast<double>(t.batches) * t.batch;
+  t.newton = (sim.implicit_newton_iterations() - n0) / steps;
+  t.cg = (sim.implicit_cg_iterations() - c0) / steps;
+  return t;
+}
+
+/// The 1-minute load average (/proc/loadavg), or -1 where there is none: the machine is shared,
+/// and a busy second core is what a thread speed-up depends on most.
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double load = -1;
+  if (!(in >> load)) return -1;
+  return load;
+}
+
+void check_output_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw IoError(printable(dir) + ": cannot create the output folder: " + ec.message());
+}
+
+struct ScalingRow {
+  int level = 0;
+  long vertices = 0;
+  std::string integrator;
+  double dt = 0, dt_factor = 0;  // dt / (2/ω_max), 0 for implicit Euler
+  Timed t;
+  double per_vertex_us = 0, ratio = 0;
+};
+
+}  // namespace
+
+int study_scaling(const ScalingArgs& a) {
+  if (a.min_level < 0 || a.max_level > kMaxIcosphereLevel || a.min_level > a.max_level)
+    throw InvalidInput("--min-level and --max-level must satisfy 0 <= min <= max <= " + std::to_string(kMaxIcosphereLevel));
+  if (a.repeats < 1) throw InvalidInput("--repeats must be at least 1");
+  if (!(a.implicit_dt > 0) || !std::isfinite(a.implicit_dt)) throw InvalidInput("--implicit-dt must be a positive number of seconds");
+  check_output_dir(a.out);
+  // Per-vertex costs are compared with the reference level: 4 (the "from level 4 on"), or
+  // the smallest level run when the run starts above it or ends below it.
+  const int ref_level = (a.min_level <= 4 && a.max_level >= 4) ? 4 : a.min_level;
+  std::printf("cost of a step against vertices: the study's party balloon (%s, 4 g, fill 2 x ambient) from 1.01 x its\n"
+              "static shape, levels %d..%d, one thread; symplectic Euler and Verlet at 0.9 x 2/w_max, implicit Euler at\n"
+              "dt %.4g s, explicit Euler at 0.05 x (unstable at every dt: batches of <= 100 steps, each from the start);\n"
+              "median of up to %d batches (fewer past %.0f s a row)\n\n",
+              a.material == "springs" ? "springs, k 300 N/m" : "neo-Hookean membrane, mu 4e5 Pa, H0 0.2 mm", a.min_level,
+              a.max_level, a.implicit_dt, a.repeats, a.row_seconds);
+  std::printf("%5s %8s %-17s %10s %8s %11s %14s %10s %7s %7s\n", "level", "vertices", "integrator", "dt (s)", "batches",
+              "ms/step", "ms/sim. s", "us/vertex", "newton", "cg");
+  std::vector<ScalingRow> rows;
+  std::map<std::string, double> ref_per_vertex;
+  const auto all0 = Clock::now();
+  const double load0 = load_average();
+  for (int level = a.min_level; level <= a.max_level; ++level) {
+    const LevelScene s = level_scene(level, a.material);
+    for (const Method& m : kMethods) {
+      ScalingRow r;
+      r.level = level;
+      r.vertices = s.env.rest.num_vertices();
+      r.integrator = integrator_name(m.integrator);
+      // The estimate 2/ω_max (power iteration) is a little high on the finest levels (at level
+      // 7 symplectic Euler diverged at 0.9 x it): an explicit row that diverges is rerun at
+      // 0.9 x its dt, down to 0.3 x the estimate, and keeps the dt that ran.
+      for (Method tried = m;; tried.dt_factor *= 0.9) {
+        r.dt = method_dt(tried, s.limit, a.implicit_dt);
+        r.dt_factor = tried.dt_factor;
+        try {
+          Simulation sim = make_sim(s, m.integrator, r.dt, 1);
+          r.t = time_steps(sim, s, m, a.repeats, a.row_seconds);
+          break;
+        } catch (const SolverDiverged& e) {
+          if (m.restart || m.dt_factor == 0 || tried.dt_factor * 0.9 < 0.3) throw;
+          std::printf("      (%s diverged at %.3g x 2/w_max: rerun at 0.9 x that dt)\n", r.integrator.c_str(), tried.dt_factor);
+        }
+      }
+      r.per_vertex_us = 1e3 * r.t.ms / static_cast<double>(r.vertices);
+      if (level == ref_level) ref_per_vertex[r.integrator] = r.per_vertex_us;
+      std::printf("%5d %8ld %-17s %10.3g %8d %11.4f %14.1f %10.4f %7.2f %7.1f\n", r.level, r.vertices, r.integrator.c_str(), r.dt,
+                  r.t.batches, r.t.ms, r.t.ms / r.dt, r.per_vertex_us, r.t.newton, r.t.cg);
+      std::fflush(stdout);
+      rows.push_back(r);
+    }
+    std::printf("      (level %d: setup %.1f s: mesh, validation, static solve, 2/w_max = %.3g s)\n", level, s.setup_seconds, s.limit);
+  }
+  for (ScalingRow& r : rows) r.ratio = r.per_vertex_us / ref_per_vertex[r.integrator];
+  std::printf("\nper-vertex cost of a step (us per vertex) over level %d's: 1 = linear in the vertices\n%-17s", ref_level, "integrator");
+  for (int level = a.min_level; level <= a.max_level; ++level) std::printf(" %8s", ("L" + std::to_string(level)).c_str());
+  std::printf("   from level %d on\n", ref_level);
+  for (const Method& m : kMethods) {
+    const std::string name = integrator_name(m.integrator);
+    std::printf("%-17s", name.c_str());
+    double worst = 0;
+    int at = ref_level;
+    for (const ScalingRow& r : rows) {
+      if (r.integrator != name) continue;
+      std::printf(" %8.3f", r.ratio);
+      if (r.level >= ref_level && r.ratio > worst) {
+        worst = r.ratio;
+        at = r.level;
+      }
+    }
+    std::printf("   largest %.2f (level %d): %s\n", worst, at,
+                worst <= 1.25 ? "no faster than linear (within 25%)" : "grows faster than linear");
+  }
+  std::string csv = "level,vertices,integrator,threads,dt,dt_over_limit,batches,steps_per_batch,ms_per_step,ms_per_sim_second,us_per_vertex_step,"
+                    "per_vertex_ratio,ratio_level,newton_per_step,cg_per_step\n";
+  char line[512];
+  for (const ScalingRow& r : rows) {
+    std::snprintf(line, sizeof line, "%d,%ld,%s,1,%.6g,%.4g,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%.4g,%.4g\n", r.level, r.vertices,
+                  r.integrator.c_str(), r.dt, r.dt_factor, r.t.batches, r.t.batch, r.t.ms, r.t.ms / r.dt, r.per_vertex_us, r.ratio, ref_level,
+                  r.t.newton, r.t.cg);
+    csv += line;
+  }
+  const std::string path = (std::filesystem::path(a.out) / "scaling.csv").string();
+  write_file_atomically(path, csv);
+  std::printf("\nwrote %s (%.0f s in all; load average %.2f at the start, %.2f at the end)\n", path.c_str(), seconds_since(all0),
+              load0, load_average());
+  if (a.charts) render_scaling_charts(a.out);
+  return 0;
+}
+
+int study_threads(const ThreadsArgs& a) {
+  if (a.level < 0 || a.level > kMaxIcosphereLevel)
+    throw InvalidInput("--level must be 0.." + std::to_string(kMaxIcosphereLevel));
+  if (a.threads.empty()) throw InvalidInput("--threads needs at least one count");
+  for (int n : a.threads)
+    if (n < 1) throw InvalidInput("--threads counts must be at least 1, got " + std::to_string(n));
+  if (a.repeats < 1) throw InvalidInput("--repeats must be at least 1");
+  check_output_dir(a.out);
+  const double load0 = load_average();
+  const LevelScene s = level_scene(a.level, a.material);
+  const unsigned hardware = std::thread::hardware_concurrency();
+  std::printf("cost of a step against threads: level %d (%d vertices), the party balloon of `bench scaling`;\n"
+              "%u hardware threads, OpenMP %s; the thread counts take turns (one batch each per turn), %d turns;\n"
+              "'same' compares every vertex with the first count's run after the last turn (0: bit-identical)\n\n",
+              a.level, s.env.rest.num_vertices(), hardware, Simulation::threads_available() ? "on" : "off (threads run serially)",
+              a.repeats);
+  std::printf("%-17s %10s %8s %11s %9s %12s\n", "integrator", "dt (s)", "threads", "ms/step", "speed-up", "max |dx| (m)");
+  std::string csv = "level,vertices,integrator,dt,threads,hardware_threads,turns,steps_per_batch,ms_per_step,speedup,max_position_difference\n";
+  char line[512];
+  for (const Method& m : kMethods) {
+    const bool implicit = m.integrator == Integrator::ImplicitEuler;
+    // explicit methods at no more than `bench step`'s 0.5 x 2/w_max: a step costs the same at
+    // any dt, and no row may diverge here
+    Method at = m;
+    at.dt_factor = std::min(at.dt_factor, 0.5);
+    const double dt = method_dt(at, s.limit, a.implicit_dt);
+    std::vector<Simulation> sims;
+    for (int n : a.threads) sims.push_back(make_sim(s, m.integrator, dt, n));
+    // warm-up, and the batch size from the first count's warm-up
+    int batch = 0;
+    for (size_t i = 0; i < sims.size(); ++i) {
+      const int warm = implicit ? 4 : 20;
+      const auto t0 = Clock::now();
+      for (int k = 0; k < warm; ++k) sims[i].step();
+      if (i == 0) batch = batch_size(m, seconds_since(t0) / warm);
+    }
+    std::vector<std::vector<double>> per_step(sims.size());
+    for (int r = 0; r < a.repeats; ++r)
+      for (size_t i = 0; i < sims.size(); ++i) {
+        if (m.restart) restart(sims[i], s);
+        const auto t0 = Clock::now();
+        for (int k = 0; k < batch; ++k) sims[i].step();
+        per_step[i].push_back(seconds_since(t0) / batch);
+      }
+    const double ms1 = 1e3 * median(per_step[0]);
+    for (size_t i = 0; i < sims.size(); ++i) {
+      const double ms = 1e3 * median(per_step[i]);
+      const double diff = (sims[i].positions() - sims[0].positions()).cwiseAbs().maxCoeff();
+      std::printf("%-17s %10.3g %8d %11.4f %9.3f %12.3g\n", integrator_name(m.integrator).c_str(), dt, a.threads[i], ms, ms1 / ms,
+                  diff);
+      std::snprintf(line, sizeof line, "%d,%d,%s,%.6g,%d,%u,%d,%d,%.6g,%.6g,%.6g\n", a.level, s.env.rest.num_vertices(),
+                    integrator_name(m.integrator).c_str(), dt, a.threads[i], hardware, a.repeats, batch, ms, ms1 / ms, diff);
+      csv += line;
+    }
+    std::fflush(stdout);
+  }
+  const std::string path = (std::filesystem::path(a.out) / "threads.csv").string();
+  write_file_atomically(path, csv);
+  std::printf("\nspeed-up = ms per step with %d thread(s) / ms per step with N, medians of the turns;\n"
+              "load average %.2f at the start, %.2f at the end\nwrote %s\n",
+              a.threads[0], load0, load_average(), path.c_str());
+  if (a.charts) render_scaling_charts(a.out);
+  return 0;
+}
+
+void render_scaling_charts(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path d(dir);
+  auto plot = [&](const std::string& name, const std::string& script) {
+    const fs::path gp = d / (name + ".gp");
+    write_file_atomically(gp.string(), script);
+    const std::string cmd = "cd '" + d.string() + "' && gnuplot '" + gp.filename().string() + "'";
+    if (std::system(cmd.c_str()) != 0) throw IoError(printable(gp.string()) + ": gnuplot failed (is gnuplot-nox installed?)");
+    std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
+  };
+  const char* names[] = {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"};
+  if (fs::exists(d / "scaling.csv")) {
+    // "linear" guides through each integrator's reference-level point (columns: 2 vertices,
+    // 9 ms/step, 10 ms/sim. s, 12 ratio = 1 at the reference level)
+    std::string s = "set terminal pngcairo size 1200,520 font 'sans,10' noenhanced\nset datafile separator ','\nset output 'scaling.png'\n"
+                    "set multiplot layout 1,2 title 'Cost of a step against vertices (icosphere levels, one thread; dashed: the per-vertex cost held at the reference level)'\n"
+                    "set grid\nset logscale xy\nset key top left font ',8'\nset xlabel 'vertices'\n";
+    auto panel = [&](const std::string& title, const std::string& ylabel, int col) {
+      std::string p = "set title '" + title + "'\nset ylabel '" + ylabel + "'\nplot ";
+      for (int i = 0; i < 4; ++i) {
+        if (i) p += ", \\\n     ";
+        const std::string sel = "(strcol(3) eq '" + std::string(names[i]) + "')";
+        p += "'scaling.csv' using (" + sel + " ? $2 : 1/0):" + std::to_string(col) + " with linespoints lt " + std::to_string(i + 1) +
+             " pt 7 title '" + names[i] + "', \\\n     'scaling.csv' using (" + sel + " ? $2 : 1/0):(($" + std::to_string(col) +
+             ")/$12) with lines lt " + std::to_string(i + 1) + " dt 2 notitle";
+      }
+      return p + "\n";
+    };
+    s += panel("ms per step", "ms per step (median)", 9);
+    s += panel("ms per simulated second (explicit at their stable dt, implicit Euler at its fixed dt)", "ms per simulated second", 10);
+    plot("scaling", s + "unset multiplot\n");
+  }
+  if (fs::exists(d / "threads.csv")) {
+    std::string level = "?", hardware = "?";
+    {
+      std::ifstream in(d / "threads.csv");
+      std::string line;
+      std::getline(in, line);
+      if (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::vector<std::string> f;
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        if (f.size() > 5) {
+          level = f[0] + " (" + f[1] + " vertices)";
+          hardware = f[5];
+        }
+      }
+    }
+    std::string s = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset output 'threads.png'\nset grid\n"
+                    "set title 'Speed-up of a step against threads, icosphere level " + level + ", " + hardware + " hardware threads'\n"
+                    "set xlabel 'threads asked for'\nset ylabel 'speed-up (ms per step with 1 thread / with N)'\nset key top left\n"
+                    "set xrange [0.5:*]\nset yrange [0:*]\nset xtics 1\nplot x with lines dt 2 lc rgb 'gray' title 'ideal'";
+    for (int i = 0; i < 4; ++i)
+      s += ", \\\n     'threads.csv' using ((strcol(3) eq '" + std::string(names[i]) + "') ? $5 : 1/0):10 with linespoints pt 7 title '" +
+           names[i] + "'";
+    plot("threads", s + "\n");
+  }
+}
+
+}  // namespace balloon::cli
