@@ -213,6 +213,7 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   scaling->add_option("--material", sc->material, "springs or neo_hookean")->capture_default_str()->check(CLI::IsMember({"springs", "neo_hookean"}));
   scaling->add_option("--out", sc->out, "Folder for scaling.csv and scaling.png")->capture_default_str();
   scaling->add_flag("!--no-chart", sc->charts, "Write the CSV only");
+  scaling->add_flag("--chart-only", sc->chart_only, "Run nothing: draw OUT/scaling.png from OUT/scaling.csv");
   scaling->callback([sc, &run] { run = [sc] { return study_scaling(*sc); }; });
   auto th = std::make_shared<ThreadsArgs>();
   CLI::App* threads = cmd->add_subcommand("threads", "Speed-up of a step against the thread count on one level, and whether results change (CSV + chart)");
@@ -223,6 +224,7 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   threads->add_option("--material", th->material, "springs or neo_hookean")->capture_default_str()->check(CLI::IsMember({"springs", "neo_hookean"}));
   threads->add_option("--out", th->out, "Folder for threads.csv and threads.png")->capture_default_str();
   threads->add_flag("!--no-chart", th->charts, "Write the CSV only");
+  threads->add_flag("--chart-only", th->chart_only, "Run nothing: draw OUT/threads.png from OUT/threads.csv");
   threads->callback([th, &run] { run = [th] { return study_threads(*th); }; });
   CLI::App* fail = cmd->add_subcommand("failures", "Where each method fails: one run per case (CSV)");
   fail->add_option("--out", a->out, "Folder for the CSV")->capture_default_str();

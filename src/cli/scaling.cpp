@@ -93,11 +93,11 @@ Simulation make_sim(const LevelScene& s, Integrator integrator, double dt, int t
 
 /// Steps per timed batch: implicit Euler 24 steps (0.1 s at dt 1/240: a breathing balloon's
 /// settled and unsettled steps alike, as `bench step`), explicit steps as many as take about
-/// 0.1 s by the warm-up's cost (at least 10; at most 100 when each batch restarts).
+/// 0.2 s by the warm-up's cost (at least 10; at most 100 when each batch restarts).
 int batch_size(const Method& m, double warm_seconds_per_step) {
   if (m.integrator == Integrator::ImplicitEuler) return 24;
   return static_cast<int>(
-      std::clamp(std::ceil(0.1 / std::max(warm_seconds_per_step, 1e-7)), 10.0, m.restart ? 100.0 : 100000.0));
+      std::clamp(std::ceil(0.2 / std::max(warm_seconds_per_step, 1e-7)), 10.0, m.restart ? 100.0 : 100000.0));
 }
 
 void restart(Simulation& sim, const LevelScene& s) { sim.set_state(s.start, Vertices::Zero(s.start.rows(), 3)); }
@@ -160,6 +160,10 @@ struct ScalingRow {
 }  // namespace
 
 int study_scaling(const ScalingArgs& a) {
+  if (a.chart_only) {
+    render_scaling_charts(a.out, "scaling.csv");
+    return 0;
+  }
   if (a.min_level < 0 || a.max_level > kMaxIcosphereLevel || a.min_level > a.max_level)
     throw InvalidInput("--min-level and --max-level must satisfy 0 <= min <= max <= " + std::to_string(kMaxIcosphereLevel));
   if (a.repeats < 1) throw InvalidInput("--repeats must be at least 1");
@@ -244,11 +248,15 @@ int study_scaling(const ScalingArgs& a) {
   write_file_atomically(path, csv);
   std::printf("\nwrote %s (%.0f s in all; load average %.2f at the start, %.2f at the end)\n", path.c_str(), seconds_since(all0),
               load0, load_average());
-  if (a.charts) render_scaling_charts(a.out);
+  if (a.charts) render_scaling_charts(a.out, "scaling.csv");
   return 0;
 }
 
 int study_threads(const ThreadsArgs& a) {
+  if (a.chart_only) {
+    render_scaling_charts(a.out, "threads.csv");
+    return 0;
+  }
   if (a.level < 0 || a.level > kMaxIcosphereLevel)
     throw InvalidInput("--level must be 0.." + std::to_string(kMaxIcosphereLevel));
   if (a.threads.empty()) throw InvalidInput("--threads needs at least one count");
@@ -309,13 +317,14 @@ int study_threads(const ThreadsArgs& a) {
   std::printf("\nspeed-up = ms per step with %d thread(s) / ms per step with N, medians of the turns;\n"
               "load average %.2f at the start, %.2f at the end\nwrote %s\n",
               a.threads[0], load0, load_average(), path.c_str());
-  if (a.charts) render_scaling_charts(a.out);
+  if (a.charts) render_scaling_charts(a.out, "threads.csv");
   return 0;
 }
 
-void render_scaling_charts(const std::string& dir) {
+void render_scaling_charts(const std::string& dir, const std::string& only) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
+  if (!only.empty() && !fs::exists(d / only)) throw IoError(printable((d / only).string()) + ": no such file to draw a chart from");
   auto plot = [&](const std::string& name, const std::string& script) {
     const fs::path gp = d / (name + ".gp");
     write_file_atomically(gp.string(), script);
@@ -324,28 +333,54 @@ void render_scaling_charts(const std::string& dir) {
     std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
   };
   const char* names[] = {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"};
-  if (fs::exists(d / "scaling.csv")) {
-    // "linear" guides through each integrator's reference-level point (columns: 2 vertices,
-    // 9 ms/step, 10 ms/sim. s, 12 ratio = 1 at the reference level)
-    std::string s = "set terminal pngcairo size 1200,520 font 'sans,10' noenhanced\nset datafile separator ','\nset output 'scaling.png'\n"
-                    "set multiplot layout 1,2 title 'Cost of a step against vertices (icosphere levels, one thread; dashed: the per-vertex cost held at the reference level)'\n"
-                    "set grid\nset logscale xy\nset key top left font ',8'\nset xlabel 'vertices'\n";
+  if (fs::exists(d / "scaling.csv") && (only.empty() || only == "scaling.csv")) {
+    // One datablock per integrator (the CSV interleaves them by level, and gnuplot breaks a line
+    // at every skipped row): vertices, ms per step, ms per simulated second, and the same with
+    // the per-vertex cost held at the reference level's (the dashed "linear" guides).
+    std::map<std::string, std::string> blocks;
+    int lo = 99, hi = -1;
+    std::string ref = "?";
+    {
+      std::ifstream in(d / "scaling.csv");
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::vector<std::string> f;
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        if (f.size() < 13) continue;
+        lo = std::min(lo, std::atoi(f[0].c_str()));
+        hi = std::max(hi, std::atoi(f[0].c_str()));
+        ref = f[12];
+        const double ratio = std::atof(f[11].c_str());
+        if (!(ratio > 0)) continue;
+        char row[256];
+        std::snprintf(row, sizeof row, "%s %s %s %.6g %.6g\n", f[1].c_str(), f[8].c_str(), f[9].c_str(),
+                      std::atof(f[8].c_str()) / ratio, std::atof(f[9].c_str()) / ratio);
+        blocks[f[2]] += row;
+      }
+    }
+    std::string s = "set terminal pngcairo size 1200,520 font 'sans,10' noenhanced\nset output 'scaling.png'\n";
+    for (int i = 0; i < 4; ++i) s += "$d" + std::to_string(i) + " << EOD\n" + blocks[names[i]] + "EOD\n";
+    s += "set multiplot layout 1,2 title 'Cost of a step against vertices (icosphere levels " + std::to_string(lo) + ".." + std::to_string(hi) +
+         ", one thread; dashed: the per-vertex cost held at level " + ref + "''s)'\n"
+         "set grid\nset logscale xy\nset autoscale xfix\nset offsets graph 0.03, graph 0.03, 0, 0\nset key top left font ',8'\nset xlabel 'vertices'\nset format y '%g'\n";
     auto panel = [&](const std::string& title, const std::string& ylabel, int col) {
       std::string p = "set title '" + title + "'\nset ylabel '" + ylabel + "'\nplot ";
       for (int i = 0; i < 4; ++i) {
-        if (i) p += ", \\\n     ";
-        const std::string sel = "(strcol(3) eq '" + std::string(names[i]) + "')";
-        p += "'scaling.csv' using (" + sel + " ? $2 : 1/0):" + std::to_string(col) + " with linespoints lt " + std::to_string(i + 1) +
-             " pt 7 title '" + names[i] + "', \\\n     'scaling.csv' using (" + sel + " ? $2 : 1/0):(($" + std::to_string(col) +
-             ")/$12) with lines lt " + std::to_string(i + 1) + " dt 2 notitle";
+        if (blocks[names[i]].empty()) continue;
+        if (p.back() != ' ') p += ", \\\n     ";
+        const std::string lt = std::to_string(i + 1), block = "$d" + std::to_string(i);
+        p += block + " using 1:" + std::to_string(col) + " with linespoints lt " + lt + " pt 7 title '" + names[i] + "', \\\n     " +
+             block + " using 1:" + std::to_string(col + 2) + " with lines lt " + lt + " dt 2 notitle";
       }
       return p + "\n";
     };
-    s += panel("ms per step", "ms per step (median)", 9);
-    s += panel("ms per simulated second (explicit at their stable dt, implicit Euler at its fixed dt)", "ms per simulated second", 10);
+    s += panel("ms per step", "ms per step (median)", 2);
+    s += panel("ms per simulated second (explicit at their stable dt, implicit Euler at its fixed dt)", "ms per simulated second", 3);
     plot("scaling", s + "unset multiplot\n");
   }
-  if (fs::exists(d / "threads.csv")) {
+  if (fs::exists(d / "threads.csv") && (only.empty() || only == "threads.csv")) {
     std::string level = "?", hardware = "?";
     {
       std::ifstream in(d / "threads.csv");

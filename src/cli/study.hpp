@@ -63,12 +63,13 @@ int study_envelope_cost(const EnvelopeCostArgs& args);
 /// icosphere level, per integrator, one thread (src/cli/scaling.cpp).
 struct ScalingArgs {
   int min_level = 2, max_level = 7;
-  int repeats = 7;            ///< batches per row (median); fewer once a row has taken row_seconds
+  int repeats = 9;            ///< batches per row (median); fewer once a row has taken row_seconds
   double row_seconds = 60;    ///< time budget of one row's batches, s (at least one batch)
   double implicit_dt = 1.0 / 240;
   std::string material = "springs";
   std::string out = "docs/bench";
   bool charts = true;
+  bool chart_only = false;  ///< run nothing: draw the chart from OUT/scaling.csv
 };
 
 /// Runs it: prints the table and the per-vertex ratios to level 4's, writes OUT/scaling.csv and
@@ -84,6 +85,7 @@ struct ThreadsArgs {
   std::string material = "springs";
   std::string out = "docs/bench";
   bool charts = true;
+  bool chart_only = false;  ///< run nothing: draw the chart from OUT/threads.csv
 };
 
 /// Runs it: speed-up against the first count and the largest position difference from the
@@ -92,6 +94,7 @@ struct ThreadsArgs {
 int study_threads(const ThreadsArgs& args);
 
 /// Renders scaling.png and threads.png from the CSVs in `dir` that exist (gnuplot, pngcairo).
-void render_scaling_charts(const std::string& dir);
+/// Throws IoError when `only` names a CSV that is not there, or gnuplot fails.
+void render_scaling_charts(const std::string& dir, const std::string& only = "");
 
 }  // namespace balloon::cli
