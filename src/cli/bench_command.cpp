@@ -225,6 +225,7 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   threads->add_option("--out", th->out, "Folder for threads.csv and threads.png")->capture_default_str();
   threads->add_flag("!--no-chart", th->charts, "Write the CSV only");
   threads->add_flag("--chart-only", th->chart_only, "Run nothing: draw OUT/threads.png from OUT/threads.csv");
+  threads->add_flag("--append", th->append, "Keep OUT/threads.csv's rows of other OMP_WAIT_POLICY values (replace this one's)");
   threads->callback([th, &run] { run = [th] { return study_threads(*th); }; });
   CLI::App* fail = cmd->add_subcommand("failures", "Where each method fails: one run per case (CSV)");
   fail->add_option("--out", a->out, "Folder for the CSV")->capture_default_str();

@@ -264,16 +264,31 @@ int study_threads(const ThreadsArgs& a) {
     if (n < 1) throw InvalidInput("--threads counts must be at least 1, got " + std::to_string(n));
   if (a.repeats < 1) throw InvalidInput("--repeats must be at least 1");
   check_output_dir(a.out);
+  const char* policy_env = std::getenv("OMP_WAIT_POLICY");
+  const std::string policy = policy_env && *policy_env ? printable(policy_env, 20) : "default";
+  const std::string header =
+      "level,vertices,integrator,dt,threads,hardware_threads,turns,steps_per_batch,ms_per_step,speedup,max_position_difference,"
+      "omp_wait_policy\n";
+  const std::string path = (std::filesystem::path(a.out) / "threads.csv").string();
+  std::string csv = header;
+  if (a.append && std::filesystem::exists(path)) {
+    // keep the rows of other wait policies (this policy's are replaced)
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    if (line + "\n" != header) throw InvalidInput(printable(path) + ": --append needs a threads.csv of this version (its header differs)");
+    while (std::getline(in, line))
+      if (!line.empty() && line.substr(line.rfind(',') + 1) != policy) csv += line + "\n";
+  }
   const double load0 = load_average();
   const LevelScene s = level_scene(a.level, a.material);
   const unsigned hardware = std::thread::hardware_concurrency();
   std::printf("cost of a step against threads: level %d (%d vertices), the party balloon of `bench scaling`;\n"
-              "%u hardware threads, OpenMP %s; the thread counts take turns (one batch each per turn), %d turns;\n"
+              "%u hardware threads, OpenMP %s, OMP_WAIT_POLICY %s; the thread counts take turns (one batch each per turn), %d turns;\n"
               "'same' compares every vertex with the first count's run after the last turn (0: bit-identical)\n\n",
               a.level, s.env.rest.num_vertices(), hardware, Simulation::threads_available() ? "on" : "off (threads run serially)",
-              a.repeats);
+              policy.c_str(), a.repeats);
   std::printf("%-17s %10s %8s %11s %9s %12s\n", "integrator", "dt (s)", "threads", "ms/step", "speed-up", "max |dx| (m)");
-  std::string csv = "level,vertices,integrator,dt,threads,hardware_threads,turns,steps_per_batch,ms_per_step,speedup,max_position_difference\n";
   char line[512];
   for (const Method& m : kMethods) {
     const bool implicit = m.integrator == Integrator::ImplicitEuler;
@@ -306,13 +321,13 @@ int study_threads(const ThreadsArgs& a) {
       const double diff = (sims[i].positions() - sims[0].positions()).cwiseAbs().maxCoeff();
       std::printf("%-17s %10.3g %8d %11.4f %9.3f %12.3g\n", integrator_name(m.integrator).c_str(), dt, a.threads[i], ms, ms1 / ms,
                   diff);
-      std::snprintf(line, sizeof line, "%d,%d,%s,%.6g,%d,%u,%d,%d,%.6g,%.6g,%.6g\n", a.level, s.env.rest.num_vertices(),
-                    integrator_name(m.integrator).c_str(), dt, a.threads[i], hardware, a.repeats, batch, ms, ms1 / ms, diff);
+      std::snprintf(line, sizeof line, "%d,%d,%s,%.6g,%d,%u,%d,%d,%.6g,%.6g,%.6g,%s\n", a.level, s.env.rest.num_vertices(),
+                    integrator_name(m.integrator).c_str(), dt, a.threads[i], hardware, a.repeats, batch, ms, ms1 / ms, diff,
+                    policy.c_str());
       csv += line;
     }
     std::fflush(stdout);
   }
-  const std::string path = (std::filesystem::path(a.out) / "threads.csv").string();
   write_file_atomically(path, csv);
   std::printf("\nspeed-up = ms per step with %d thread(s) / ms per step with N, medians of the turns;\n"
               "load average %.2f at the start, %.2f at the end\nwrote %s\n",
@@ -381,28 +396,37 @@ void render_scaling_charts(const std::string& dir, const std::string& only) {
     plot("scaling", s + "unset multiplot\n");
   }
   if (fs::exists(d / "threads.csv") && (only.empty() || only == "threads.csv")) {
+    // one datablock per integrator and OpenMP wait policy: threads, speed-up
     std::string level = "?", hardware = "?";
+    std::vector<std::string> keys;  // in the file's order
+    std::map<std::string, std::string> blocks;
     {
       std::ifstream in(d / "threads.csv");
       std::string line;
       std::getline(in, line);
-      if (std::getline(in, line)) {
+      while (std::getline(in, line)) {
         std::stringstream ss(line);
         std::vector<std::string> f;
         for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-        if (f.size() > 5) {
-          level = f[0] + " (" + f[1] + " vertices)";
-          hardware = f[5];
-        }
+        if (f.size() < 12) continue;
+        level = f[0] + " (" + f[1] + " vertices)";
+        hardware = f[5];
+        const std::string key = f[2] + ", OMP_WAIT_POLICY " + f[11];
+        if (!blocks.count(key)) keys.push_back(key);
+        blocks[key] += f[4] + " " + f[9] + "\n";
       }
     }
-    std::string s = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset output 'threads.png'\nset grid\n"
-                    "set title 'Speed-up of a step against threads, icosphere level " + level + ", " + hardware + " hardware threads'\n"
-                    "set xlabel 'threads asked for'\nset ylabel 'speed-up (ms per step with 1 thread / with N)'\nset key top left\n"
-                    "set xrange [0.5:*]\nset yrange [0:*]\nset xtics 1\nplot x with lines dt 2 lc rgb 'gray' title 'ideal'";
-    for (int i = 0; i < 4; ++i)
-      s += ", \\\n     'threads.csv' using ((strcol(3) eq '" + std::string(names[i]) + "') ? $5 : 1/0):10 with linespoints pt 7 title '" +
-           names[i] + "'";
+    std::string s = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset output 'threads.png'\nset grid\n";
+    for (size_t i = 0; i < keys.size(); ++i) s += "$t" + std::to_string(i) + " << EOD\n" + blocks[keys[i]] + "EOD\n";
+    s += "set title 'Speed-up of a step against threads, icosphere level " + level + ", " + hardware + " hardware threads'\n"
+         "set xlabel 'threads asked for'\nset ylabel 'speed-up (ms per step with 1 thread / with N)'\nset key top right font ',8'\n"
+         "set xrange [0.5:*]\nset yrange [0:*]\nset xtics 1\nplot x with lines dt 2 lc rgb 'gray' title 'ideal', \\\n"
+         "     1 with lines dt 3 lc rgb 'black' title 'no speed-up'";
+    for (size_t i = 0; i < keys.size(); ++i) {
+      const bool passive = keys[i].find("default") == std::string::npos;
+      s += ", \\\n     $t" + std::to_string(i) + " using 1:2 with linespoints pt " + (passive ? "7" : "6") + " dt " +
+           (passive ? "1" : "4") + " title '" + keys[i] + "'";
+    }
     plot("threads", s + "\n");
   }
 }

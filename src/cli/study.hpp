@@ -86,6 +86,7 @@ struct ThreadsArgs {
   std::string out = "docs/bench";
   bool charts = true;
   bool chart_only = false;  ///< run nothing: draw the chart from OUT/threads.csv
+  bool append = false;      ///< keep OUT/threads.csv's rows of other OMP_WAIT_POLICY values
 };
 
 /// Runs it: speed-up against the first count and the largest position difference from the

@@ -44,5 +44,8 @@ check threads_runs quiet "$balloon" bench threads --level 2 --threads 1,2,3 --re
 check threads_png test -s "$tmp/t/threads.png"
 check threads_identical awk -F, 'NR > 1 { n++; if ($11 != 0) bad = 1; if ($5 == 1 && $10 != 1) bad = 1; if (!($9 > 0)) bad = 1 }
   END { exit !(n == 12 && !bad) }' "$tmp/t/threads.csv"
+# --append keeps the other wait policy's rows and replaces this one's
+check threads_append quiet env OMP_WAIT_POLICY=passive "$balloon" bench threads --level 1 --threads 1,2 --repeats 1 --append --out "$tmp/t"
+check threads_append_rows awk -F, 'NR > 1 { n[$12]++; if ($11 != 0) bad = 1 } END { exit !(n["default"] == 12 && n["passive"] == 8 && !bad) }' "$tmp/t/threads.csv"
 check silhouette_runs quiet "$balloon" bench silhouette --level 2 --repeats 1
 exit $fail
