@@ -209,6 +209,7 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   scaling->add_option("--max-level", sc->max_level, "Largest icosphere level")->capture_default_str()->check(CLI::Range(0, kMaxIcosphereLevel));
   scaling->add_option("--repeats", sc->repeats, "Timed batches per row (median)")->capture_default_str()->check(CLI::Range(1, 1000));
   scaling->add_option("--row-seconds", sc->row_seconds, "Stop a row's batches after this long (at least one)")->capture_default_str()->check(CLI::PositiveNumber);
+  scaling->add_option("--batch-seconds", sc->batch_seconds, "Length of an explicit batch, s (by the warm-up's cost per step)")->capture_default_str()->check(CLI::PositiveNumber);
   scaling->add_option("--implicit-dt", sc->implicit_dt, "Implicit Euler's dt, s")->capture_default_str()->check(CLI::PositiveNumber);
   scaling->add_option("--material", sc->material, "springs or neo_hookean")->capture_default_str()->check(CLI::IsMember({"springs", "neo_hookean"}));
   scaling->add_option("--out", sc->out, "Folder for scaling.csv and scaling.png")->capture_default_str();
@@ -220,6 +221,7 @@ void add_bench_command(CLI::App& app, std::function<int()>& run) {
   threads->add_option("--level", th->level, "Icosphere level")->capture_default_str()->check(CLI::Range(0, kMaxIcosphereLevel));
   threads->add_option("--threads", th->threads, "Thread counts, the first the baseline (e.g. 1,2,4)")->delimiter(',')->capture_default_str()->check(CLI::Range(1, 256));
   threads->add_option("--repeats", th->repeats, "Turns (one batch per count per turn; medians)")->capture_default_str()->check(CLI::Range(1, 1000));
+  threads->add_option("--batch-seconds", th->batch_seconds, "Length of an explicit batch with the first count, s")->capture_default_str()->check(CLI::PositiveNumber);
   threads->add_option("--implicit-dt", th->implicit_dt, "Implicit Euler's dt, s")->capture_default_str()->check(CLI::PositiveNumber);
   threads->add_option("--material", th->material, "springs or neo_hookean")->capture_default_str()->check(CLI::IsMember({"springs", "neo_hookean"}));
   threads->add_option("--out", th->out, "Folder for threads.csv and threads.png")->capture_default_str();

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -40,6 +41,7 @@ double median(std::vector<double> v) {
 
 /// One level's balloon: the envelope, its gas and the breathing start (1.01 × the static shape).
 struct LevelScene {
+  int level = 0;
   EnvelopeModel env;
   Gas gas;
   Vertices start;
@@ -49,7 +51,7 @@ struct LevelScene {
 
 LevelScene level_scene(int level, const std::string& material) {
   const auto t0 = Clock::now();
-  LevelScene s{study_balloon(level, material), Gas{}, Vertices{}, 0, 0};
+  LevelScene s{level, study_balloon(level, material), Gas{}, Vertices{}, 0, 0};
   s.gas.moles = 2.0 * kAmbient * s.env.rest_volume / (kGasConstant * s.gas.temperature);
   s.start = 1.01 * solve_equilibrium(s.env, s.gas, kAmbient).X;
   SimulationOptions o;
@@ -93,11 +95,11 @@ Simulation make_sim(const LevelScene& s, Integrator integrator, double dt, int t
 
 /// Steps per timed batch: implicit Euler 24 steps (0.1 s at dt 1/240: a breathing balloon's
 /// settled and unsettled steps alike, as `bench step`), explicit steps as many as take about
-/// 0.2 s by the warm-up's cost (at least 10; at most 100 when each batch restarts).
-int batch_size(const Method& m, double warm_seconds_per_step) {
+/// `seconds` by the warm-up's cost (at least 10; at most 100 when each batch restarts).
+int batch_size(const Method& m, double warm_seconds_per_step, double seconds) {
   if (m.integrator == Integrator::ImplicitEuler) return 24;
   return static_cast<int>(
-      std::clamp(std::ceil(0.2 / std::max(warm_seconds_per_step, 1e-7)), 10.0, m.restart ? 100.0 : 100000.0));
+      std::clamp(std::ceil(seconds / std::max(warm_seconds_per_step, 1e-7)), 10.0, m.restart ? 100.0 : 100000.0));
 }
 
 void restart(Simulation& sim, const LevelScene& s) { sim.set_state(s.start, Vertices::Zero(s.start.rows(), 3)); }
@@ -108,29 +110,88 @@ struct Timed {
   double newton = 0, cg = 0;  // per timed step (implicit)
 };
 
-/// Warm-up, then batches until `repeats` or (after at least one) `budget` seconds.
-Timed time_steps(Simulation& sim, const LevelScene& s, const Method& m, int repeats, double budget) {
-  const int warm = m.integrator == Integrator::ImplicitEuler ? 4 : 20;
-  auto t0 = Clock::now();
-  for (int k = 0; k < warm; ++k) sim.step();
-  Timed t;
-  t.batch = batch_size(m, seconds_since(t0) / warm);
-  const int n0 = sim.implicit_newton_iterations(), c0 = sim.implicit_cg_iterations();
-  std::vector<double> per_step;
-  const auto start = Clock::now();
-  while (static_cast<int>(per_step.size()) < repeats && (per_step.empty() || seconds_since(start) < budget)) {
-    if (m.restart) restart(sim, s);
-    t0 = Clock::now();
-    for (int k = 0; k < t.batch; ++k) sim.step();
-    per_step.push_back(seconds_since(t0) / t.batch);
+/// One row of `bench scaling`: a simulation at its dt, warmed up, timed in batches. An explicit
+/// row that diverges is rebuilt at 0.9 × its dt (down to 0.3 × the estimate 2/ω_max, which is a
+/// little high on the finest levels: at level 7 symplectic Euler diverged at 0.9 × it) and its
+/// batches start over.
+class TimedRow {
+ public:
+  TimedRow(const LevelScene& s, const Method& m, double implicit_dt, double batch_seconds)
+      : s_(&s), m_(m), implicit_dt_(implicit_dt), batch_seconds_(batch_seconds) {
+    build();
   }
-  t.batches = static_cast<int>(per_step.size());
-  t.ms = 1e3 * median(per_step);
-  const double steps = static_cast<double>(t.batches) * t.batch;
-  t.newton = (sim.implicit_newton_iterations() - n0) / steps;
-  t.cg = (sim.implicit_cg_iterations() - c0) / steps;
-  return t;
-}
+  /// One batch, unless the row has spent `budget` seconds on batches already (it keeps one).
+  void batch(double budget) {
+    if (!per_step_.empty() && spent_ >= budget) return;
+    if (m_.restart) restart();
+    try {
+      const auto t0 = Clock::now();
+      for (int k = 0; k < batch_; ++k) sim_->step();
+      const double t = seconds_since(t0);
+      spent_ += t;
+      per_step_.push_back(t / batch_);
+    } catch (const SolverDiverged&) {
+      if (!lower()) throw;
+      batch(budget);
+    }
+  }
+  Timed result() const {
+    Timed t;
+    t.batches = static_cast<int>(per_step_.size());
+    t.batch = batch_;
+    t.ms = 1e3 * median(per_step_);
+    const double steps = static_cast<double>(t.batches) * batch_;
+    t.newton = (sim_->implicit_newton_iterations() - newton0_) / steps;
+    t.cg = (sim_->implicit_cg_iterations() - cg0_) / steps;
+    return t;
+  }
+  double dt() const { return method_dt(m_, s_->limit, implicit_dt_); }
+  double dt_factor() const { return m_.dt_factor; }
+
+ private:
+  void restart() { sim_->set_state(s_->start, Vertices::Zero(s_->start.rows(), 3)); }
+  bool lower() {
+    if (!lower_factor()) return false;
+    per_step_.clear();
+    spent_ = 0;
+    build();
+    return true;
+  }
+  void build() {
+    for (;;) {
+      sim_ = std::make_unique<Simulation>(make_sim(*s_, m_.integrator, dt(), 1));
+      // warm-up: implicit Euler 4 steps (the breathing start's hardest), explicit 50 (a dt
+      // beyond the limit shows within about 30 at level 7)
+      const int warm = m_.integrator == Integrator::ImplicitEuler ? 4 : 50;
+      try {
+        const auto t0 = Clock::now();
+        for (int k = 0; k < warm; ++k) sim_->step();
+        batch_ = batch_size(m_, seconds_since(t0) / warm, batch_seconds_);
+        newton0_ = sim_->implicit_newton_iterations();
+        cg0_ = sim_->implicit_cg_iterations();
+        return;
+      } catch (const SolverDiverged&) {
+        if (!lower_factor()) throw;
+      }
+    }
+  }
+  bool lower_factor() {
+    if (m_.restart || m_.dt_factor == 0 || m_.dt_factor * 0.9 < 0.3) return false;
+    std::printf("      (level %d %s diverged at %.3g x 2/w_max: rebuilt at 0.9 x that dt)\n", s_->level,
+                integrator_name(m_.integrator).c_str(), m_.dt_factor);
+    m_.dt_factor *= 0.9;
+    return true;
+  }
+
+  const LevelScene* s_;
+  Method m_;
+  double implicit_dt_, batch_seconds_;
+  std::unique_ptr<Simulation> sim_;
+  int batch_ = 1;
+  int newton0_ = 0, cg0_ = 0;
+  double spent_ = 0;
+  std::vector<double> per_step_;
+};
 
 /// The 1-minute load average (/proc/loadavg), or -1 where there is none: the machine is shared,
 /// and a busy second core is what a thread speed-up depends on most.
@@ -175,45 +236,45 @@ int study_scaling(const ScalingArgs& a) {
   std::printf("cost of a step against vertices: the study's party balloon (%s, 4 g, fill 2 x ambient) from 1.01 x its\n"
               "static shape, levels %d..%d, one thread; symplectic Euler and Verlet at 0.9 x 2/w_max, implicit Euler at\n"
               "dt %.4g s, explicit Euler at 0.05 x (unstable at every dt: batches of <= 100 steps, each from the start);\n"
-              "median of up to %d batches (fewer past %.0f s a row)\n\n",
+              "median of up to %d batches per row, taken in turns over all rows (fewer once a row has spent %.0f s)\n\n",
               a.material == "springs" ? "springs, k 300 N/m" : "neo-Hookean membrane, mu 4e5 Pa, H0 0.2 mm", a.min_level,
               a.max_level, a.implicit_dt, a.repeats, a.row_seconds);
-  std::printf("%5s %8s %-17s %10s %8s %11s %14s %10s %7s %7s\n", "level", "vertices", "integrator", "dt (s)", "batches",
-              "ms/step", "ms/sim. s", "us/vertex", "newton", "cg");
   std::vector<ScalingRow> rows;
   std::map<std::string, double> ref_per_vertex;
   const auto all0 = Clock::now();
   const double load0 = load_average();
+  // Every level's rows first, then their batches in turns (one batch of each row per turn), so
+  // that a change in the shared machine's load reaches every level alike.
+  std::vector<std::unique_ptr<LevelScene>> scenes;
+  std::vector<TimedRow> timed;
   for (int level = a.min_level; level <= a.max_level; ++level) {
-    const LevelScene s = level_scene(level, a.material);
+    scenes.push_back(std::make_unique<LevelScene>(level_scene(level, a.material)));
+    const LevelScene& s = *scenes.back();
+    std::printf("level %d: %d vertices, setup %.1f s (mesh, validation, static solve), 2/w_max = %.3g s\n", level,
+                s.env.rest.num_vertices(), s.setup_seconds, s.limit);
+    std::fflush(stdout);
     for (const Method& m : kMethods) {
+      timed.emplace_back(s, m, a.implicit_dt, a.batch_seconds);
       ScalingRow r;
       r.level = level;
       r.vertices = s.env.rest.num_vertices();
       r.integrator = integrator_name(m.integrator);
-      // The estimate 2/ω_max (power iteration) is a little high on the finest levels (at level
-      // 7 symplectic Euler diverged at 0.9 x it): an explicit row that diverges is rerun at
-      // 0.9 x its dt, down to 0.3 x the estimate, and keeps the dt that ran.
-      for (Method tried = m;; tried.dt_factor *= 0.9) {
-        r.dt = method_dt(tried, s.limit, a.implicit_dt);
-        r.dt_factor = tried.dt_factor;
-        try {
-          Simulation sim = make_sim(s, m.integrator, r.dt, 1);
-          r.t = time_steps(sim, s, m, a.repeats, a.row_seconds);
-          break;
-        } catch (const SolverDiverged& e) {
-          if (m.restart || m.dt_factor == 0 || tried.dt_factor * 0.9 < 0.3) throw;
-          std::printf("      (%s diverged at %.3g x 2/w_max: rerun at 0.9 x that dt)\n", r.integrator.c_str(), tried.dt_factor);
-        }
-      }
-      r.per_vertex_us = 1e3 * r.t.ms / static_cast<double>(r.vertices);
-      if (level == ref_level) ref_per_vertex[r.integrator] = r.per_vertex_us;
-      std::printf("%5d %8ld %-17s %10.3g %8d %11.4f %14.1f %10.4f %7.2f %7.1f\n", r.level, r.vertices, r.integrator.c_str(), r.dt,
-                  r.t.batches, r.t.ms, r.t.ms / r.dt, r.per_vertex_us, r.t.newton, r.t.cg);
-      std::fflush(stdout);
       rows.push_back(r);
     }
-    std::printf("      (level %d: setup %.1f s: mesh, validation, static solve, 2/w_max = %.3g s)\n", level, s.setup_seconds, s.limit);
+  }
+  for (int turn = 0; turn < a.repeats; ++turn)
+    for (TimedRow& t : timed) t.batch(a.row_seconds);
+  std::printf("\n%5s %8s %-17s %10s %8s %11s %14s %10s %7s %7s\n", "level", "vertices", "integrator", "dt (s)", "batches", "ms/step",
+              "ms/sim. s", "us/vertex", "newton", "cg");
+  for (size_t i = 0; i < rows.size(); ++i) {
+    ScalingRow& r = rows[i];
+    r.t = timed[i].result();
+    r.dt = timed[i].dt();
+    r.dt_factor = timed[i].dt_factor();
+    r.per_vertex_us = 1e3 * r.t.ms / static_cast<double>(r.vertices);
+    if (r.level == ref_level) ref_per_vertex[r.integrator] = r.per_vertex_us;
+    std::printf("%5d %8ld %-17s %10.3g %8d %11.4f %14.1f %10.4f %7.2f %7.1f\n", r.level, r.vertices, r.integrator.c_str(), r.dt,
+                r.t.batches, r.t.ms, r.t.ms / r.dt, r.per_vertex_us, r.t.newton, r.t.cg);
   }
   for (ScalingRow& r : rows) r.ratio = r.per_vertex_us / ref_per_vertex[r.integrator];
   std::printf("\nper-vertex cost of a step (us per vertex) over level %d's: 1 = linear in the vertices\n%-17s", ref_level, "integrator");
@@ -305,7 +366,7 @@ int study_threads(const ThreadsArgs& a) {
       const int warm = implicit ? 4 : 20;
       const auto t0 = Clock::now();
       for (int k = 0; k < warm; ++k) sims[i].step();
-      if (i == 0) batch = batch_size(m, seconds_since(t0) / warm);
+      if (i == 0) batch = batch_size(m, seconds_since(t0) / warm, a.batch_seconds);
     }
     std::vector<std::vector<double>> per_step(sims.size());
     for (int r = 0; r < a.repeats; ++r)

@@ -65,6 +65,7 @@ struct ScalingArgs {
   int min_level = 2, max_level = 7;
   int repeats = 9;            ///< batches per row (median); fewer once a row has taken row_seconds
   double row_seconds = 60;    ///< time budget of one row's batches, s (at least one batch)
+  double batch_seconds = 0.2; ///< an explicit batch's length, s, by the warm-up's cost per step
   double implicit_dt = 1.0 / 240;
   std::string material = "springs";
   std::string out = "docs/bench";
@@ -81,6 +82,7 @@ struct ThreadsArgs {
   int level = 6;
   std::vector<int> threads = {1, 2, 4};
   int repeats = 9;  ///< turns (each count one batch per turn; medians)
+  double batch_seconds = 0.2;  ///< an explicit batch's length with the first count, s
   double implicit_dt = 1.0 / 240;
   std::string material = "springs";
   std::string out = "docs/bench";

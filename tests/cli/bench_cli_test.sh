@@ -28,7 +28,7 @@ check slack_implicit_inflates bash -c "$(declare -f row); tmp='$tmp'; row 'slack
 check step_runs quiet "$balloon" bench step --level 2 --repeats 1
 # bench scaling: one row per level and integrator, with the vertex counts of the levels, positive
 # finite timings, and a per-vertex ratio of 1 at the reference level (the smallest, below level 4)
-check scaling_runs quiet "$balloon" bench scaling --min-level 2 --max-level 3 --repeats 1 --out "$tmp/s"
+check scaling_runs quiet "$balloon" bench scaling --min-level 2 --max-level 3 --repeats 1 --batch-seconds 0.01 --out "$tmp/s"
 check scaling_png test -s "$tmp/s/scaling.png"
 check scaling_header bash -c "head -1 '$tmp/s/scaling.csv' | grep -qx 'level,vertices,integrator,threads,dt,dt_over_limit,batches,steps_per_batch,ms_per_step,ms_per_sim_second,us_per_vertex_step,per_vertex_ratio,ratio_level,newton_per_step,cg_per_step'"
 check scaling_rows awk -F, 'function pos(x) { return x ~ /^[0-9.]+(e[-+]?[0-9]+)?$/ && x + 0 > 0 }
@@ -40,12 +40,12 @@ check scaling_rows awk -F, 'function pos(x) { return x ~ /^[0-9.]+(e[-+]?[0-9]+)
   END { exit !(n == 8 && length(seen) == 8 && !bad) }' "$tmp/s/scaling.csv"
 check scaling_level_out_of_range bash -c "! '$balloon' bench scaling --max-level 8 --out '$tmp/s8' >/dev/null 2>&1 && ! test -e '$tmp/s8/scaling.csv'"
 # bench threads: the thread count changes no coordinate (fixed chunks), and 1 thread is the baseline
-check threads_runs quiet "$balloon" bench threads --level 2 --threads 1,2,3 --repeats 2 --out "$tmp/t"
+check threads_runs quiet "$balloon" bench threads --level 2 --threads 1,2,3 --repeats 2 --batch-seconds 0.002 --out "$tmp/t"
 check threads_png test -s "$tmp/t/threads.png"
 check threads_identical awk -F, 'NR > 1 { n++; if ($11 != 0) bad = 1; if ($5 == 1 && $10 != 1) bad = 1; if (!($9 > 0)) bad = 1 }
   END { exit !(n == 12 && !bad) }' "$tmp/t/threads.csv"
 # --append keeps the other wait policy's rows and replaces this one's
-check threads_append quiet env OMP_WAIT_POLICY=passive "$balloon" bench threads --level 1 --threads 1,2 --repeats 1 --append --out "$tmp/t"
+check threads_append quiet env OMP_WAIT_POLICY=passive "$balloon" bench threads --level 1 --threads 1,2 --repeats 1 --batch-seconds 0.002 --append --out "$tmp/t"
 check threads_append_rows awk -F, 'NR > 1 { n[$12]++; if ($11 != 0) bad = 1 } END { exit !(n["default"] == 12 && n["passive"] == 8 && !bad) }' "$tmp/t/threads.csv"
 check silhouette_runs quiet "$balloon" bench silhouette --level 2 --repeats 1
 exit $fail
