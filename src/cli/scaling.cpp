@@ -481,12 +481,16 @@ void render_scaling_charts(const std::string& dir, const std::string& only) {
     for (size_t i = 0; i < keys.size(); ++i) s += "$t" + std::to_string(i) + " << EOD\n" + blocks[keys[i]] + "EOD\n";
     s += "set title 'Speed-up of a step against threads, icosphere level " + level + ", " + hardware + " hardware threads'\n"
          "set xlabel 'threads asked for'\nset ylabel 'speed-up (ms per step with 1 thread / with N)'\nset key top right font ',8'\n"
-         "set xrange [0.5:*]\nset yrange [0:*]\nset xtics 1\nplot x with lines dt 2 lc rgb 'gray' title 'ideal', \\\n"
+         "set xrange [0.5:*]\nset yrange [0:" + std::to_string(std::max(2, std::atoi(hardware.c_str())) + 1) + "]\nset xtics 1\n"
+         "plot (x < " + hardware + " ? x : " + hardware + ") with lines dt 2 lc rgb 'gray' title 'ideal on " + hardware + " cores', \\\n"
          "     1 with lines dt 3 lc rgb 'black' title 'no speed-up'";
     for (size_t i = 0; i < keys.size(); ++i) {
-      const bool passive = keys[i].find("default") == std::string::npos;
-      s += ", \\\n     $t" + std::to_string(i) + " using 1:2 with linespoints pt " + (passive ? "7" : "6") + " dt " +
-           (passive ? "1" : "4") + " title '" + keys[i] + "'";
+      const bool spinning = keys[i].find("default") != std::string::npos || keys[i].find("active") != std::string::npos;
+      int lt = 1;  // one colour per integrator, a line style per wait policy
+      for (int k = 0; k < 4; ++k)
+        if (keys[i].rfind(names[k], 0) == 0) lt = k + 1;
+      s += ", \\\n     $t" + std::to_string(i) + " using 1:2 with linespoints lt " + std::to_string(lt) + " pt " + (spinning ? "6" : "7") +
+           " dt " + (spinning ? "4" : "1") + " title '" + keys[i] + "'";
     }
     plot("threads", s + "\n");
   }
