@@ -1,7 +1,7 @@
 // `balloon bench scaling` and `balloon bench threads`: the cost of a step against the number of
 // vertices (icosphere levels), and against the number of threads on one level. The scene is
 // `bench step`'s: the study's party balloon filled to 2 × ambient, started at 1.01 × its static
-// shape (breathing), no gravity-free shortcuts: gravity, buoyancy and drag as in Environment{}.
+// shape (breathing), in still air with gravity, buoyancy and drag (Environment{}).
 // Timings are medians of batches of steps in one process; this machine is shared, so read ratios
 // measured in one run.
 
