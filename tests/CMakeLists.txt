@@ -77,6 +77,7 @@ add_executable(physics_tests
   physics/equilibrium_test.cpp
   physics/atmosphere_test.cpp
   physics/simulation_test.cpp
+  physics/bdf2_test.cpp
   physics/implicit_objective_test.cpp
   physics/membrane_test.cpp
   physics/membrane_dynamics_test.cpp

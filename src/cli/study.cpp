@@ -94,7 +94,7 @@ RunResult run(const EnvelopeModel& env, const Gas& gas, const Environment& e, Si
 }
 
 const Integrator kAll[] = {Integrator::ExplicitEuler, Integrator::SymplecticEuler, Integrator::VelocityVerlet,
-                           Integrator::ImplicitEuler};
+                           Integrator::ImplicitEuler, Integrator::Bdf2};
 
 }  // namespace
 
@@ -129,7 +129,7 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
                 material.c_str(), env.rest.num_vertices(), limit, eq.volume);
     for (Integrator in : kAll) {
       std::vector<double> dts;
-      if (in == Integrator::ImplicitEuler) dts = {2e-2, 1e-2, 5e-3, 2e-3, 1e-3};
+      if (is_implicit(in)) dts = {2e-2, 1e-2, 5e-3, 2e-3, 1e-3};
       else for (double f : {0.9, 0.5, 0.25}) dts.push_back(f * limit);
       if (in == Integrator::ExplicitEuler) dts = {0.1 * limit, 0.05 * limit};
       for (double dt : dts) {
@@ -158,7 +158,7 @@ void study_integrators(const std::string& dir, int min_level, int max_level, boo
     const RunResult ref = run(env, lift, air, rb, rise_time);
     for (Integrator in : kAll) {
       std::vector<double> dts;
-      if (in == Integrator::ImplicitEuler) dts = {2e-2, 1e-2, 5e-3, 2e-3, 1e-3};
+      if (is_implicit(in)) dts = {2e-2, 1e-2, 5e-3, 2e-3, 1e-3};
       else for (double f : {0.9, 0.5, 0.25}) dts.push_back(f * limit);
       if (in == Integrator::ExplicitEuler) dts = {0.1 * limit};
       for (double dt : dts) {
@@ -346,7 +346,7 @@ void render_charts(const std::string& dir) {
   const std::string head = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset key outside right font ',8'\nset grid\nset logscale xy\n";
   auto series = [&](const std::string& file, int xcol, int ycol) {
     std::string s = "plot ";
-    const char* names[] = {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"};
+    const char* names[] = {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler", "bdf2"};
     bool first = true;
     for (int level : levels_in(file))
       for (const char* n : names) {

@@ -296,16 +296,42 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     }
   }
 
+  // BDF2, second order: its error C2 dt² from a pilot pair of its own (e(dt0) = 4/3 |q(dt0) −
+  // q(dt0/2)|). Piloted only when implicit Euler's dt is below the pilot's dt0: at the cap BDF2
+  // could take no larger step, and its step costs more.
+  Scene bdf2_scene = implicit_scene;
+  bdf2_scene.solver.integrator = Integrator::Bdf2;
+  ModelAlternative bdf{integrator_name(Integrator::Bdf2), dt_implicit, 0.0, 0.0, false, false,
+                       "was not piloted: implicit Euler already takes the pilot's dt", false};
+  double C2 = 0;
+  if (dt_implicit < dt0 * (1 - 1e-12)) {
+    Scene bp = pilot;
+    bp.solver.integrator = Integrator::Bdf2;
+    try {
+      bp.solver.dt = dt0;
+      const std::vector<SeriesSample> b1 = sample_run(bp, cache.of(bp), dt0);
+      bp.solver.dt = dt0 / 2;
+      const std::vector<SeriesSample> b2 = sample_run(bp, cache.of(bp), dt0);
+      C2 = std::max(4.0 / 3.0 * series_difference(b1, b2, radius) / (dt0 * dt0), 1e-12);
+      bdf2_scene.solver.dt = std::min(std::clamp(std::sqrt(share / C2), std::min(1e-5, dt0), dt0), s.duration / 20);
+      const double cost = time_per_step(bdf2_scene, cache.of(bdf2_scene), 5) * (s.duration / bdf2_scene.solver.dt);
+      bdf = {bdf.integrator, bdf2_scene.solver.dt, cost, C2 * bdf2_scene.solver.dt * bdf2_scene.solver.dt, false, true, "", true};
+    } catch (const SolverDiverged&) {
+      bdf.problem = "diverged in the pilot";
+    }
+  }
+
   ModelAlternative imp{integrator_name(Integrator::ImplicitEuler), dt_implicit, implicit_cost, C * dt_implicit, false, true, ""};
   ModelAlternative sym{integrator_name(Integrator::SymplecticEuler), explicit_scene.solver.dt, explicit_cost, 0.0, false,
                        explicit_problem.empty(), explicit_problem, explicit_piloted};
   const bool pick_implicit = !explicit_problem.empty() || implicit_cost <= explicit_cost;
-  (pick_implicit ? imp : sym).chosen = true;
-  c.alternatives = {imp, sym};
-  const Scene& chosen = pick_implicit ? implicit_scene : explicit_scene;
+  const bool pick_bdf2 = bdf.usable && bdf.predicted_wall_time < (pick_implicit ? implicit_cost : explicit_cost);
+  (pick_bdf2 ? bdf : pick_implicit ? imp : sym).chosen = true;
+  c.alternatives = {imp, bdf, sym};
+  const Scene& chosen = pick_bdf2 ? bdf2_scene : pick_implicit ? implicit_scene : explicit_scene;
   c.integrator = chosen.solver.integrator;
   c.dt = chosen.solver.dt;
-  c.predicted_time_error = pick_implicit ? C * dt_implicit : 0.0;
+  c.predicted_time_error = pick_bdf2 ? bdf.predicted_time_error : pick_implicit ? C * dt_implicit : 0.0;
   c.time_reason = fmt("implicit Euler error C dt with C = %.3g /s (pilot at dt %.3g and %.3g)", C, dt0, dt0 / 2) +
                   fmt(": dt %.3g for the share %.2g", dt_implicit, share) +
                   (dt_implicit >= dt0 * (1 - 1e-12) ? " (capped at the pilot's dt)" : "") +
@@ -320,6 +346,10 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     c.time_reason = fmt("symplectic Euler at half its stability limit (dt %.3g): predicted %.3g s against %.3g s for implicit Euler",
                         explicit_scene.solver.dt, explicit_cost, implicit_cost) +
                     fmt(" at dt %.3g (C = %.3g /s from the pilot)", dt_implicit, C);
+  if (bdf.usable)
+    c.time_reason += fmt("; BDF2 error C2 dt^2 with C2 = %.3g /s^2 (its own pilot pair): dt %.3g, predicted %.3g s", C2, bdf.dt,
+                         bdf.predicted_wall_time) +
+                     (pick_bdf2 ? ", the cheapest" : "");
   c.selection_seconds = seconds_since(t0);
   if (out) *out = c;
   Scene result = chosen;

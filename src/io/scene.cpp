@@ -492,7 +492,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     Reader so = top.object("solver");
     s.solver.integrator = parse_integrator(so.choice(
         "integrator", integrator_name(s.solver.integrator),
-        {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"}));
+        {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler", "bdf2"}));
     s.solver.dt = so.positive("dt", s.solver.dt, "s");
     s.solver.substeps = so.integer("substeps", s.solver.substeps, 1);
     s.solver.threads = so.integer("threads", s.solver.threads, 0);

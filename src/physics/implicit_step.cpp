@@ -1,4 +1,5 @@
-// Backward Euler: one minimisation of the incremental potential (implicit_objective.hpp) per step.
+// Backward Euler and BDF2: one minimisation of the incremental potential (implicit_objective.hpp)
+// per step.
 #include "balloon/physics/simulation.hpp"
 
 #include <Eigen/Geometry>
@@ -27,6 +28,32 @@ void Simulation::Impl::implicit_step(double h) {
   detail::ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
   const Eigen::VectorXd& mass = vertex_mass_;
+  // BDF2 is backward Euler's minimisation with h -> hh = 2h/3 and x_n, v_n -> x_b, v_b =
+  // (4 x_n - x_{n-1})/3, (4 v_n - v_{n-1})/3 (x_b is the point the step's velocities are measured
+  // from: v_{n+1} = (x_{n+1} - x_b)/hh), once the last step left a history that still holds:
+  // no set_state, pop or failed substep since, and the same h. Otherwise one backward Euler step.
+  const bool keep_history = opt_.integrator == Integrator::Bdf2;
+  const bool bdf2 = keep_history && w.history_state == steps_state_ && w.history_h == h &&
+                    w.history_popped == popped() && w.x_prev.rows() == n;
+  const double hh = bdf2 ? 2.0 * h / 3.0 : h;
+  if (bdf2) {
+    w.x_b.resize(n, 3);
+    w.v_b.resize(n, 3);
+    const double* x = X_.data();
+    const double* v = Vel_.data();
+    const double* xp = w.x_prev.data();
+    const double* vp = w.v_prev.data();
+    double* xb = w.x_b.data();
+    double* vb = w.v_b.data();
+    for (Eigen::Index q = 0; q < 3 * n; ++q) {
+      xb[q] = (4.0 * x[q] - xp[q]) / 3.0;
+      vb[q] = (4.0 * v[q] - vp[q]) / 3.0;
+    }
+  } else {
+    ++w.backward_euler;
+  }
+  const Vertices& X_from = bdf2 ? w.x_b : X_;   // x_n (backward Euler) or x_b
+  const Vertices& V_from = bdf2 ? w.v_b : Vel_;  // v_n or v_b
   // Gravity and buoyancy at x_n, spread over the vertices by mass (the volume at X_ is the last
   // check's, unless X_ has moved since): explicit. Air damping and drag enter the objective as
   // dissipation potentials of the new velocity (implicit_objective.hpp), with the drag's
@@ -35,12 +62,19 @@ void Simulation::Impl::implicit_step(double h) {
   const double V0 = w.volume_state == steps_state_ ? w.volume : enclosed_volume(X_, env_.rest.F());
   const Eigen::Vector3d centroid = mass_centroid(X_);
   const AirState air_n = envr_.ambient.at(centroid.z());  // the air at x_n, for the whole step
-  const Eigen::Vector3d f_ext = gravity_buoyancy(air_n.density, V0);
+  const Eigen::Vector3d f_ext_n = gravity_buoyancy(air_n.density, V0);
+  // BDF2 needs the force at t_{n+1}: the explicit parts (gravity and buoyancy, the drag's k_d,
+  // the ambient pressure) are extrapolated from x_{n-1} and x_n, 2 f_n - f_{n-1}, as in SBDF2;
+  // held at x_n they would leave an O(h) error in the force and make the method first order.
+  const Eigen::Vector3d f_ext = bdf2 ? Eigen::Vector3d(2.0 * f_ext_n - w.f_prev) : f_ext_n;
+  const double p_ambient = bdf2 ? 2.0 * air_n.pressure - w.p_prev : air_n.pressure;
   const Eigen::Vector3d v_mean = Vel_.transpose() * env_.weight;
+  const Eigen::Vector3d v_mean_from = bdf2 ? Eigen::Vector3d(V_from.transpose() * env_.weight) : v_mean;
   ImplicitDissipation dissipation;
   dissipation.air = opt_.air_damping;
   dissipation.wind = envr_.wind;
   Eigen::Vector3d drag_n = Eigen::Vector3d::Zero();  // the drag at v_n (for the tolerance's scale)
+  double kd_n = 0;                                   // k_d at x_n
   if (envr_.drag_coefficient > 0 && drag_) {
     const Eigen::Vector3d u_n = v_mean - envr_.wind;
     const double m_total = env_.total_mass + (popped() ? 0.0 : gas_.mass());
@@ -49,15 +83,16 @@ void Simulation::Impl::implicit_step(double h) {
     if (dir.squaredNorm() > 0) {
       last_drag_area_ = drag_->area(X_, env_.rest.F(), dir.normalized(), V0);
       const double rho = air_n.density;
-      dissipation.drag = envr_.drag_coefficient * rho * last_drag_area_;
+      kd_n = envr_.drag_coefficient * rho * last_drag_area_;
+      dissipation.drag = bdf2 ? std::max(0.0, 2.0 * kd_n - w.kd_prev) : kd_n;
       drag_n = drag_force(envr_.drag_coefficient, rho, u_n, last_drag_area_);
     }
   }
-  // x̃ = x_n + h v_n + h² M⁻¹ f_ext, and the largest |f|² or |m v / h|² on a vertex, with f the
-  // external, air damping and drag forces at v_n
+  // x̃ = x_n + h v_n + h² M⁻¹ f_ext (BDF2: x_b + hh v_b + hh² M⁻¹ f_ext), and the largest |f|² or
+  // |m v / h|² on a vertex, with f the external, air damping and drag forces at v_n (v_b)
   w.x_tilde.resize(n, 3);
-  const double* x = X_.data();
-  const double* v = Vel_.data();
+  const double* x = X_from.data();
+  const double* v = V_from.data();
   const double* wt = env_.weight.data();
   double* xt = w.x_tilde.data();
   const double air = opt_.air_damping;
@@ -67,19 +102,19 @@ void Simulation::Impl::implicit_step(double h) {
     for (int c = 0; c < 3; ++c) {
       const Eigen::Index q = 3 * i + c;
       const double fe = wt[i] * f_ext(c);
-      xt[q] = x[q] + h * v[q] + (h * h) * fe * inv_mass_(i);
+      xt[q] = x[q] + hh * v[q] + (hh * hh) * fe * inv_mass_(i);
       const double f = fe + wt[i] * drag_n(c) - air * mass(i) * v[q];
       f2 += f * f;
       p2 += v[q] * v[q];
     }
-    largest2 = std::max({largest2, f2, mass(i) * mass(i) * p2 / (h * h)});
+    largest2 = std::max({largest2, f2, mass(i) * mass(i) * p2 / (hh * hh)});
   }
   // x_n is X_ itself, which stays as it is until the swap below; its edge lengths are the last
-  // check's while X_ has not moved since
+  // check's while X_ has not moved since (BDF2's x_b is w.x_b, whose lengths are measured there)
   const bool lengths_current =
-      w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
-  w.objective.begin_step(env_, popped() ? nullptr : &gas_, air_n.pressure,
-                         X_, w.x_tilde, mass, h, opt_.edge_damping,
+      !bdf2 && w.volume_state == steps_state_ && lengths_.size() == env_.rest.num_edges();
+  w.objective.begin_step(env_, popped() ? nullptr : &gas_, p_ambient,
+                         X_from, w.x_tilde, mass, hh, opt_.edge_damping,
                          lengths_current ? lengths_.data() : nullptr, threads_, dissipation);
   // Tolerance relative to the forces acting on a vertex (their magnitudes, not their net sum,
   // which vanishes at equilibrium): springs, pressure, external forces and momentum change.
@@ -103,18 +138,19 @@ void Simulation::Impl::implicit_step(double h) {
   // and the gas do not move the centre of mass, so its backward Euler step is the 3-vector
   // equation M (V − V̂)/h + c_air M V + ½ k_d |V − wind| (V − wind) = 0, V̂ = v̄_n + h f_ext / M
   // (x̃'s own mean velocity), solved here by Newton in three unknowns; the motion relative to
-  // the centre of mass keeps x̃'s, with air damping's factor 1 / (1 + h c_air).
+  // the centre of mass keeps x̃'s, with air damping's factor 1 / (1 + h c_air). (BDF2: the same
+  // with h, v_n -> hh, v_b.)
   {
     const double m_total = vertex_mass_.sum();
-    const Eigen::Vector3d v_hat = v_mean + (h / m_total) * f_ext;
+    const Eigen::Vector3d v_hat = v_mean_from + (hh / m_total) * f_ext;
     Eigen::Vector3d V = v_hat;
     if (air > 0 || dissipation.drag > 0) {
       for (int it = 0; it < 30; ++it) {
         const Eigen::Vector3d u = V - envr_.wind;
         const double speed = u.norm();
         const Eigen::Vector3d R =
-            (m_total / h) * (V - v_hat) + air * m_total * V + 0.5 * dissipation.drag * speed * u;
-        Eigen::Matrix3d J = (m_total / h + air * m_total) * Eigen::Matrix3d::Identity();
+            (m_total / hh) * (V - v_hat) + air * m_total * V + 0.5 * dissipation.drag * speed * u;
+        Eigen::Matrix3d J = (m_total / hh + air * m_total) * Eigen::Matrix3d::Identity();
         if (speed > 0)
           J += 0.5 * dissipation.drag *
                (speed * Eigen::Matrix3d::Identity() + u * u.transpose() / speed);
@@ -123,14 +159,14 @@ void Simulation::Impl::implicit_step(double h) {
         if (dV.norm() <= 1e-14 * std::max(V.norm(), 1e-300)) break;
       }
     }
-    const Eigen::Vector3d shift = h * (V - v_hat);
-    const double relative = 1.0 / (1.0 + h * air) - 1.0;
+    const Eigen::Vector3d shift = hh * (V - v_hat);
+    const double relative = 1.0 / (1.0 + hh * air) - 1.0;
     w.X.resize(n, 3);
     double* xs = w.X.data();
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {
         const Eigen::Index q = 3 * i + c;
-        xs[q] = xt[q] + shift(c) + (air > 0 ? h * relative * (v[q] - v_mean(c)) : 0.0);
+        xs[q] = xt[q] + shift(c) + (air > 0 ? hh * relative * (v[q] - v_mean_from(c)) : 0.0);
       }
   }
   NewtonResult r = minimize_newton(w.objective, w.X, no, &w.newton);
@@ -148,8 +184,18 @@ void Simulation::Impl::implicit_step(double h) {
     diverge(h, "the Newton solve of the implicit step did not converge (|grad| " +
                    num(r.gradient_norm) + " N after " + std::to_string(r.iterations) +
                    " iterations)");
-  // v = (x − x_n) / h, with the sums for the kinetic energy relative to the centroid
-  const double* xn = X_.data();
+  if (keep_history) {
+    // the history for the next step: x_n, v_n and what the step took at x_n
+    w.v_prev = Vel_;
+    w.f_prev = f_ext_n;
+    w.kd_prev = kd_n;
+    w.p_prev = air_n.pressure;
+    w.history_h = h;
+    w.history_popped = popped();
+  }
+  // v = (x − x_n) / h (BDF2: (x − x_b) / hh), with the sums for the kinetic energy relative to
+  // the centroid
+  const double* xn = X_from.data();
   const double* xs = w.X.data();
   double* vel = Vel_.data();
   double mv2 = 0, m_total = 0;
@@ -158,7 +204,7 @@ void Simulation::Impl::implicit_step(double h) {
     double v2 = 0;
     for (int c = 0; c < 3; ++c) {
       const Eigen::Index q = 3 * i + c;
-      vel[q] = (xs[q] - xn[q]) / h;
+      vel[q] = (xs[q] - xn[q]) / hh;
       v2 += vel[q] * vel[q];
       mv(c) += mass(i) * vel[q];
     }
@@ -166,6 +212,7 @@ void Simulation::Impl::implicit_step(double h) {
     m_total += mass(i);
   }
   X_.swap(w.X);
+  if (keep_history) w.x_prev.swap(w.X);  // x_n; w.X is Newton's start buffer, rewritten each step
   // The check's survey and volume come from Newton's last evaluation, which is at the new state
   // when it converged (recomputed only if it was not).
   if (w.objective.evaluated_at(X_)) {

@@ -75,6 +75,7 @@ long Simulation::drag_requests() const { return impl_->drag_ ? impl_->drag_->req
 long Simulation::drag_evaluations() const { return impl_->drag_ ? impl_->drag_->evaluations() : 0; }
 int Simulation::implicit_newton_iterations() const { return impl_->newton_iterations_; }
 int Simulation::implicit_cg_iterations() const { return impl_->cg_iterations_; }
+long Simulation::backward_euler_steps() const { return impl_->implicit_ ? impl_->implicit_->backward_euler : 0; }
 void Simulation::set_state(const Vertices& X, const Vertices& Vel) { impl_->set_state(X, Vel); }
 void Simulation::set_moles(double moles) { impl_->set_moles(moles); }
 
@@ -150,9 +151,9 @@ Eigen::Vector3d Simulation::Impl::whole_force(const Vertices& X, const Eigen::Ve
 
 void Simulation::Impl::substep(double h) {
   const Eigen::Index n = X_.rows();
-  const bool fused = opt_.integrator != Integrator::ImplicitEuler;
-  // Backward Euler takes the gas at the end of the step (pressure and mass): the inflow goes in
-  // first. The explicit integrators take it at the start, and add the inflow after the move.
+  const bool fused = !is_implicit(opt_.integrator);
+  // Backward Euler and BDF2 take the gas at the end of the step (pressure and mass): the inflow
+  // goes in first. The explicit integrators take it at the start, and add the inflow after the move.
   if (!fused && opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   if (gas_mass != inv_mass_gas_ || inv_mass_.size() != n) {
@@ -171,6 +172,7 @@ void Simulation::Impl::substep(double h) {
     implicit_step(h);
     ++steps_state_;  // X_ moved
     implicit_->volume_state = steps_state_;
+    if (opt_.integrator == Integrator::Bdf2) implicit_->history_state = steps_state_;
   }
   time_ += h;
   if (fused) check_state(h, fused_finite_, fused_volume_, fused_internal_);
@@ -178,7 +180,7 @@ void Simulation::Impl::substep(double h) {
 }
 void Simulation::Impl::step() {
   const double h = opt_.dt / opt_.substeps;
-  const bool fused = opt_.integrator != Integrator::ImplicitEuler;
+  const bool fused = !is_implicit(opt_.integrator);
   for (int s = 0; s < opt_.substeps; ++s) {
     if (fused) {
       std::swap(lengths_, lengths_prev_);  // the fused pass saves X and V itself
@@ -257,9 +259,9 @@ void Simulation::Impl::check_state(double h, bool finite, double V, double inter
   // An explicit step beyond the stability limit in which an edge's length jumps by a tenth of
   // its rest length is unstable: that is how a blow-up looks long before it overflows, and it must
   // not be mistaken for a pop. (Fast physical motion, such as the recoil after a pop, is left
-  // alone below the limit and with implicit Euler, which has no such step limit: its springs,
-  // gas, damping and drag are implicit, only gravity and buoyancy are taken at the step's start.)
-  if (opt_.integrator != Integrator::ImplicitEuler && survey_.max_jump > 0.1 && h > stability_limit())
+  // alone below the limit and with implicit Euler and BDF2, which have no such step limit: their
+  // springs, gas, damping and drag are implicit, only gravity and buoyancy are explicit.)
+  if (!is_implicit(opt_.integrator) && survey_.max_jump > 0.1 && h > stability_limit())
     diverge(h, "edge " + std::to_string(survey_.max_jump_edge) + " changed length by " + num(survey_.max_jump) +
                    " of its rest length in one substep (more than 0.1), with the step beyond "
                    "the stability limit");
@@ -287,7 +289,7 @@ void Simulation::Impl::diverge(double h, const std::string& why) {
                     std::to_string(steps_) + "): " + why + ". Step h = " + num(h) + " s (dt " +
                     num(opt_.dt) + " s / " + std::to_string(opt_.substeps) + " substeps)";
   if (limit > 0) msg += "; the stability limit 2/omega_max of the stiffest mode is " + num(limit) + " s";
-  if (opt_.integrator == Integrator::ImplicitEuler)
+  if (is_implicit(opt_.integrator))
     msg += ". Use a smaller dt, more substeps, or more damping";
   else if (limit > 0 && h > limit)
     msg += ". Use h below the limit (dt " + num(0.8 * limit * opt_.substeps) + " s or substeps " +

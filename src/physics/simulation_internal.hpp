@@ -1,7 +1,7 @@
 #pragma once
 /// \file simulation_internal.hpp
 /// Internal to the Simulation's translation units (simulation.cpp: state, steps, checks;
-/// explicit_step.cpp: the fused explicit integrators; implicit_step.cpp: backward Euler).
+/// explicit_step.cpp: the fused explicit integrators; implicit_step.cpp: backward Euler and BDF2).
 
 #include <cstdio>
 #include <string>
@@ -45,6 +45,15 @@ struct ImplicitWorkspace {
   long scale_step = -1;  // the substep it was computed at (-1: refresh at the next one)
   bool scale_popped = false;
   double floor = -1;  // k L0 of the stiffest spring
+  // bdf2: the state before the last step and what it held for the step (x_{n-1}, v_{n-1}, the
+  // external force, the drag's k_d and the ambient pressure at x_{n-1}), valid for the next
+  // step while steps_state_ == history_state, the substep is history_h and the pop state the same
+  Vertices x_prev, v_prev, x_b, v_b;
+  Eigen::Vector3d f_prev = Eigen::Vector3d::Zero();
+  double kd_prev = 0, p_prev = 0, history_h = 0;
+  long history_state = -1;
+  bool history_popped = false;
+  long backward_euler = 0;  // steps taken as backward Euler
 };
 
 }  // namespace detail

@@ -20,15 +20,25 @@ enum class Integrator {
   SymplecticEuler,  ///< v += h a(x, v), x += h v   (stable for h < 2/ω_max)
   VelocityVerlet,   ///< half kick, drift, half kick (second order)
   ImplicitEuler,    ///< backward Euler: minimises the incremental potential with Newton–CG
+  /// BDF2 on the same minimiser: x_{n+1} = x_b + ĥ v_{n+1}, v_{n+1} = v_b + ĥ a_{n+1}, with
+  /// ĥ = 2h/3, x_b = (4x_n − x_{n−1})/3, v_b = (4v_n − v_{n−1})/3 (second order, L-stable).
+  /// Its first step, and the first after a pop or set_state, is one backward Euler step.
+  Bdf2,
 };
 
-/// "explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler".
+/// True for the integrators that minimise an incremental potential (implicit_euler, bdf2).
+inline bool is_implicit(Integrator integrator) {
+  return integrator == Integrator::ImplicitEuler || integrator == Integrator::Bdf2;
+}
+
+/// "explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler", "bdf2".
 inline std::string integrator_name(Integrator integrator) {
   switch (integrator) {
     case Integrator::ExplicitEuler: return "explicit_euler";
     case Integrator::SymplecticEuler: return "symplectic_euler";
     case Integrator::VelocityVerlet: return "velocity_verlet";
     case Integrator::ImplicitEuler: return "implicit_euler";
+    case Integrator::Bdf2: return "bdf2";
   }
   return "unknown";
 }
@@ -36,10 +46,10 @@ inline std::string integrator_name(Integrator integrator) {
 /// Parses those names; throws InvalidInput naming the choices otherwise.
 inline Integrator parse_integrator(const std::string& name) {
   for (Integrator i : {Integrator::ExplicitEuler, Integrator::SymplecticEuler,
-                       Integrator::VelocityVerlet, Integrator::ImplicitEuler})
+                       Integrator::VelocityVerlet, Integrator::ImplicitEuler, Integrator::Bdf2})
     if (integrator_name(i) == name) return i;
   throw InvalidInput("unknown integrator '" + name +
-                     "': use explicit_euler, symplectic_euler, velocity_verlet or implicit_euler");
+                     "': use explicit_euler, symplectic_euler, velocity_verlet, implicit_euler or bdf2");
 }
 
 /// Everything that acts on the envelope besides its own springs and gas.
@@ -62,7 +72,7 @@ struct SimulationOptions {
   /// Newton tolerance of the implicit step, relative to the largest force on a vertex.
   double implicit_tolerance = 1e-9;
   /// Threads for the integrators' passes over edges, faces and vertices (the explicit steps, and
-  /// implicit Euler's gradient and Hessian products): 0 picks all
+  /// implicit steps' gradient and Hessian products): 0 picks all
   /// hardware threads (at most 2) for meshes of 20000 edges or more, one thread below. The work
   /// is split into the same two halves whatever the count, so results do not depend on it.
   int threads = 0;
@@ -141,6 +151,9 @@ class Simulation {
   long drag_evaluations() const;  ///< times it was really computed
   int implicit_newton_iterations() const;  ///< Newton iterations of every implicit step so far
   int implicit_cg_iterations() const;      ///< CG products of every implicit step so far
+  /// Implicit steps taken as one backward Euler step: every implicit_euler step; with bdf2 its
+  /// first step and each restart (after a pop, set_state, or a failed substep).
+  long backward_euler_steps() const;
 
   /// True when the library was built with OpenMP, so `threads` > 1 really runs in parallel.
   static bool threads_available();
@@ -150,7 +163,9 @@ class Simulation {
 
   /// Sets the amount of gas n (mol, finite and > 0), e.g. when a connection moves gas between
   /// bodies (world.hpp). The next step takes it (its pressure and its mass). Throws InvalidInput
-  /// otherwise, or after a pop (the gas is gone).
+  /// otherwise, or after a pop (the gas is gone). bdf2 keeps its history across it: positions
+  /// and velocities are still one trajectory, only the force changes (as with an inflow, or a
+  /// gas connection moving gas at every step).
   void set_moles(double moles);
 
  private:
