@@ -296,14 +296,17 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     }
   }
 
-  // BDF2, second order: its error C2 dt² from a pilot pair of its own (e(dt0) = 4/3 |q(dt0) −
-  // q(dt0/2)|). Piloted only when implicit Euler's dt is below the pilot's dt0: at the cap BDF2
-  // could take no larger step, and its step costs more.
+  // BDF2, second order: its error at dt0 from a pilot pair of its own, e2 = 4/3 |q(dt0) −
+  // q(dt0/2)|. One pair cannot show that the pilot is in the range where the error falls with dt²
+  // (on a stiff scene at dt0 it is not: the heart in a side wind took 0.11 for a predicted 0.017),
+  // so below dt0 its error is taken to fall only with dt: e2 dt / dt0, which BDF2 beats where it
+  // is second order. Piloted only when implicit Euler's dt is below dt0: at the cap BDF2 could
+  // take no larger step, and its step costs more.
   Scene bdf2_scene = implicit_scene;
   bdf2_scene.solver.integrator = Integrator::Bdf2;
   ModelAlternative bdf{integrator_name(Integrator::Bdf2), dt_implicit, 0.0, 0.0, false, false,
                        "was not piloted: implicit Euler already takes the pilot's dt", false};
-  double C2 = 0;
+  double e2 = 0;
   if (dt_implicit < dt0 * (1 - 1e-12)) {
     Scene bp = pilot;
     bp.solver.integrator = Integrator::Bdf2;
@@ -312,10 +315,10 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       const std::vector<SeriesSample> b1 = sample_run(bp, cache.of(bp), dt0);
       bp.solver.dt = dt0 / 2;
       const std::vector<SeriesSample> b2 = sample_run(bp, cache.of(bp), dt0);
-      C2 = std::max(4.0 / 3.0 * series_difference(b1, b2, radius) / (dt0 * dt0), 1e-12);
-      bdf2_scene.solver.dt = std::min(std::clamp(std::sqrt(share / C2), std::min(1e-5, dt0), dt0), s.duration / 20);
+      e2 = std::max(4.0 / 3.0 * series_difference(b1, b2, radius), 1e-12 * dt0);
+      bdf2_scene.solver.dt = std::min(std::clamp(share / e2 * dt0, std::min(1e-5, dt0), dt0), s.duration / 20);
       const double cost = time_per_step(bdf2_scene, cache.of(bdf2_scene), 5) * (s.duration / bdf2_scene.solver.dt);
-      bdf = {bdf.integrator, bdf2_scene.solver.dt, cost, C2 * bdf2_scene.solver.dt * bdf2_scene.solver.dt, false, true, "", true};
+      bdf = {bdf.integrator, bdf2_scene.solver.dt, cost, e2 * bdf2_scene.solver.dt / dt0, false, true, "", true};
     } catch (const SolverDiverged&) {
       bdf.problem = "diverged in the pilot";
     }
@@ -347,8 +350,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
                         explicit_scene.solver.dt, explicit_cost, implicit_cost) +
                     fmt(" at dt %.3g (C = %.3g /s from the pilot)", dt_implicit, C);
   if (bdf.usable)
-    c.time_reason += fmt("; BDF2 error C2 dt^2 with C2 = %.3g /s^2 (its own pilot pair): dt %.3g, predicted %.3g s", C2, bdf.dt,
-                         bdf.predicted_wall_time) +
+    c.time_reason += fmt("; BDF2 error %.3g at dt %.3g (its own pilot pair), taken as falling with dt: dt %.3g, predicted %.3g s", e2,
+                         dt0, bdf.dt, bdf.predicted_wall_time) +
                      (pick_bdf2 ? ", the cheapest" : "");
   c.selection_seconds = seconds_since(t0);
   if (out) *out = c;
