@@ -9,5 +9,5 @@ set xlabel 'faces'
 set ylabel 'relative error / seconds'
 plot 'geometry.csv' using 3:4 with linespoints title 'volume error', \
      'geometry.csv' using 3:5 with linespoints title 'area error', \
-     'geometry.csv' using 3:6 with linespoints title 'validation (s, CGAL incl. self-intersections)', \
+     'geometry.csv' using 3:6 with linespoints title 'validation (s: topology checks and CGAL self-intersections)', \
      'geometry.csv' using 3:7 with linespoints title 'volume + area (s, ours)'
