@@ -300,8 +300,9 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   // q(dt0/2)|. One pair cannot show that the pilot is in the range where the error falls with dt²
   // (on a stiff scene at dt0 it is not: the heart in a side wind took 0.11 for a predicted 0.017),
   // so below dt0 its error is taken to fall only with dt: e2 dt / dt0, which BDF2 beats where it
-  // is second order. Piloted only when implicit Euler's dt is below dt0: at the cap BDF2 could
-  // take no larger step, and its step costs more.
+  // is second order, and it is a candidate only where its pilot error is below implicit Euler's
+  // at dt0. Piloted only when implicit Euler's dt is below dt0: at the cap BDF2 could take no
+  // larger step, and its step costs more.
   Scene bdf2_scene = implicit_scene;
   bdf2_scene.solver.integrator = Integrator::Bdf2;
   ModelAlternative bdf{integrator_name(Integrator::Bdf2), dt_implicit, 0.0, 0.0, false, false,
@@ -316,10 +317,19 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       bp.solver.dt = dt0 / 2;
       const std::vector<SeriesSample> b2 = sample_run(bp, cache.of(bp), dt0);
       e2 = std::max(4.0 / 3.0 * series_difference(b1, b2, radius), 1e-12 * dt0);
-      bdf2_scene.solver.dt = std::min(std::clamp(share / e2 * dt0, std::min(1e-5, dt0), dt0), s.duration / 20);
-      const double cost = time_per_step(bdf2_scene, cache.of(bdf2_scene), 5) * (s.duration / bdf2_scene.solver.dt);
-      bdf = {bdf.integrator, bdf2_scene.solver.dt, cost, e2 * bdf2_scene.solver.dt / dt0, false, true, "", true};
+      if (e2 < C * dt0) {
+        bdf2_scene.solver.dt = std::min(std::clamp(share / e2 * dt0, std::min(1e-5, dt0), dt0), s.duration / 20);
+        const double cost = time_per_step(bdf2_scene, cache.of(bdf2_scene), 5) * (s.duration / bdf2_scene.solver.dt);
+        bdf = {bdf.integrator, bdf2_scene.solver.dt, cost, e2 * bdf2_scene.solver.dt / dt0, false, true, "", true};
+      } else {
+        // no sign of its second order at the pilot's dt (the heart in a side wind: 0.34 against
+        // implicit Euler's 0.25; at the dt the linear prediction then chose it missed a share of
+        // 0.017 by 6x): not a candidate
+        bdf.piloted = true;
+        bdf.problem = fmt("had a pilot error of %.3g at dt %.3g, not below implicit Euler's %.3g there", e2, dt0, C * dt0);
+      }
     } catch (const SolverDiverged&) {
+      bdf.piloted = true;
       bdf.problem = "diverged in the pilot";
     }
   }
@@ -353,6 +363,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     c.time_reason += fmt("; BDF2 error %.3g at dt %.3g (its own pilot pair), taken as falling with dt: dt %.3g, predicted %.3g s", e2,
                          dt0, bdf.dt, bdf.predicted_wall_time) +
                      (pick_bdf2 ? ", the cheapest" : "");
+  else if (bdf.piloted)
+    c.time_reason += "; BDF2 is not used: it " + bdf.problem;
   c.selection_seconds = seconds_since(t0);
   if (out) *out = c;
   Scene result = chosen;

@@ -24,7 +24,10 @@
 ///    starts at 8 ms and halves until the pilot runs). Symplectic Euler at half its stability
 ///    limit is the alternative, piloted the same way (a slack envelope can wrinkle and pop under
 ///    it); the cheaper of the two by predicted wall time is chosen, from per-step costs timed at
-///    the chosen mesh.
+///    the chosen mesh. BDF2 is piloted too where implicit Euler needs a dt below the pilot's: its
+///    error e2 at dt0 from a pilot pair of its own, taken to fall only in proportion to dt below
+///    dt0 (one pair cannot show second order), and a candidate only where e2 is below implicit
+///    Euler's C dt0; the cheapest candidate by predicted wall time is chosen.
 /// The errors are measured on V(t), the gauge pressure p(t) − p_amb and the centroid x(t),
 /// relative to max V, max |gauge| and max(radius, distance travelled), over the time both runs
 /// are intact (the pop time itself is set by the largest edge strain, which depends on the mesh).
