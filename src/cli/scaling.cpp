@@ -29,6 +29,14 @@
 namespace balloon::cli {
 namespace {
 
+/// The comma-separated fields of one CSV line (the bench's own files: no quoting).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::stringstream ss(line);
+  std::vector<std::string> fields;
+  for (std::string x; std::getline(ss, x, ',');) fields.push_back(x);
+  return fields;
+}
+
 constexpr double kAmbient = 101325.0;
 using Clock = std::chrono::steady_clock;
 
@@ -401,13 +409,7 @@ void render_scaling_charts(const std::string& dir, const std::string& only) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
   if (!only.empty() && !fs::exists(d / only)) throw IoError(printable((d / only).string()) + ": no such file to draw a chart from");
-  auto plot = [&](const std::string& name, const std::string& script) {
-    const fs::path gp = d / (name + ".gp");
-    write_file_atomically(gp.string(), script);
-    const std::string cmd = "cd '" + d.string() + "' && gnuplot '" + gp.filename().string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw IoError(printable(gp.string()) + ": gnuplot failed (is gnuplot-nox installed?)");
-    std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
-  };
+  auto plot = [&](const std::string& name, const std::string& script) { run_gnuplot(dir, name, script); };
   const char* names[] = {"explicit_euler", "symplectic_euler", "velocity_verlet", "implicit_euler"};
   if (fs::exists(d / "scaling.csv") && (only.empty() || only == "scaling.csv")) {
     // One datablock per integrator (the CSV interleaves them by level, and gnuplot breaks a line
@@ -421,9 +423,7 @@ void render_scaling_charts(const std::string& dir, const std::string& only) {
       std::string line;
       std::getline(in, line);
       while (std::getline(in, line)) {
-        std::stringstream ss(line);
-        std::vector<std::string> f;
-        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        const std::vector<std::string> f = split_csv(line);
         if (f.size() < 13) continue;
         lo = std::min(lo, std::atoi(f[0].c_str()));
         hi = std::max(hi, std::atoi(f[0].c_str()));
@@ -466,9 +466,7 @@ void render_scaling_charts(const std::string& dir, const std::string& only) {
       std::string line;
       std::getline(in, line);
       while (std::getline(in, line)) {
-        std::stringstream ss(line);
-        std::vector<std::string> f;
-        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        const std::vector<std::string> f = split_csv(line);
         if (f.size() < 12) continue;
         level = f[0] + " (" + f[1] + " vertices)";
         hardware = f[5];

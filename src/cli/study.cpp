@@ -323,6 +323,16 @@ void study_mesh_types(const std::string& dir) {
   write_file_atomically((fs::path(dir) / "mesh_types.csv").string(), csv);
 }
 
+void run_gnuplot(const std::string& dir, const std::string& name, const std::string& script) {
+  namespace fs = std::filesystem;
+  const fs::path d(dir);
+  const fs::path gp = d / (name + ".gp");
+  write_file_atomically(gp.string(), script);
+  const std::string cmd = "cd '" + d.string() + "' && gnuplot '" + gp.filename().string() + "'";
+  if (std::system(cmd.c_str()) != 0) throw IoError(printable(gp.string()) + ": gnuplot failed (is gnuplot-nox installed?)");
+  std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
+}
+
 void render_charts(const std::string& dir) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
@@ -336,13 +346,7 @@ void render_charts(const std::string& dir) {
       if (!line.empty()) levels.insert(std::atoi(line.c_str()));
     return levels;
   };
-  auto plot = [&](const std::string& name, const std::string& script) {
-    const fs::path gp = d / (name + ".gp");
-    write_file_atomically(gp.string(), script);
-    const std::string cmd = "cd '" + d.string() + "' && gnuplot '" + gp.filename().string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw IoError(printable(gp.string()) + ": gnuplot failed (is gnuplot-nox installed?)");
-    std::printf("wrote %s\n", (d / (name + ".png")).string().c_str());
-  };
+  auto plot = [&](const std::string& name, const std::string& script) { run_gnuplot(dir, name, script); };
   const std::string head = "set terminal pngcairo size 900,560 font 'sans,10' noenhanced\nset datafile separator ','\nset key outside right font ',8'\nset grid\nset logscale xy\n";
   auto series = [&](const std::string& file, int xcol, int ycol) {
     std::string s = "plot ";

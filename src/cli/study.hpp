@@ -36,6 +36,10 @@ void study_failures(const std::string& dir);
 
 void render_charts(const std::string& dir);
 
+/// Writes `script` to DIR/NAME.gp and runs gnuplot on it in `dir` (which writes the PNG the script
+/// names). Throws IoError if gnuplot fails.
+void run_gnuplot(const std::string& dir, const std::string& name, const std::string& script);
+
 /// What `balloon bench envelopes` measures.
 struct EnvelopeCostArgs {
   std::vector<std::string> meshes;  ///< mesh files or "icosphere:L"; empty: icosphere:3, then every mesh in the folders below
