@@ -56,7 +56,8 @@ class EnvelopeCache {
 };
 
 /// Runs `scene` on `env` and samples it every `every` seconds until its duration or its pop.
-std::vector<SeriesSample> sample_run(const Scene& scene, const EnvelopeModel& env, double every) {
+std::vector<SeriesSample> sample_run(const Scene& scene, const EnvelopeModel& env, double every,
+                                     RunWork* work = nullptr) {
   Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
   std::vector<SeriesSample> out;
   auto sample = [&] {
@@ -70,6 +71,17 @@ std::vector<SeriesSample> sample_run(const Scene& scene, const EnvelopeModel& en
     while (sim.time() < t - 1e-9 * every && !sim.popped()) sim.step();
     if (sim.popped()) break;
     sample();
+  }
+  if (work) {
+    work->vertices = sim.positions().rows();
+    work->steps = sim.steps();
+    work->newton = sim.implicit_newton_iterations();
+    work->cg = sim.implicit_cg_iterations();
+    const double substeps = static_cast<double>(work->steps) * scene.solver.substeps;
+    const double per_vertex = is_implicit(scene.solver.integrator)
+                                  ? 2.0 * substeps + 2.0 * work->newton + static_cast<double>(work->cg)
+                                  : substeps;
+    work->passes = static_cast<double>(work->vertices) * per_vertex;
   }
   return out;
 }
@@ -122,9 +134,9 @@ double series_difference(const std::vector<SeriesSample>& a, const std::vector<S
   return worst;
 }
 
-std::vector<SeriesSample> sample_run(const Scene& scene, double every) {
+std::vector<SeriesSample> sample_run(const Scene& scene, double every, RunWork* work) {
   const EnvelopeModel env = scene_envelope(scene, scene_mesh(scene));
-  return sample_run(scene, env, every);
+  return sample_run(scene, env, every, work);
 }
 
 Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
@@ -142,6 +154,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
 
   // 1. The mesh.
   const int given = icosphere_spec_level(scene.mesh);
+  double err0 = 0;        // imported: the error model's value unsubdivided (beyond scene.subdivide)
+  double base_vertices = 0;  // imported: its vertices at scene.subdivide
   if (given >= 0) {
     int level = 2;
     while (level < kMaxIcosphereLevel && level < 6 && mesh_error(level) > share) ++level;
@@ -162,7 +176,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
     const TriMesh& m0 = cache.of(s).rest;
     const double h = m0.rest_lengths().mean();
     const double R = std::sqrt(surface_area(m0.V(), m0.F()) / (4.0 * kPi));
-    const double err0 = 0.376 * (h / R) * (h / R);
+    err0 = 0.376 * (h / R) * (h / R);
+    base_vertices = static_cast<double>(m0.num_vertices());
     int extra = 0;
     while (extra < 2 && err0 * std::pow(4.0, -extra) > share && scene.subdivide + extra < 4) ++extra;
     s.subdivide = scene.subdivide + extra;
@@ -177,13 +192,13 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   const EnvelopeModel& env = cache.of(s);
 
   // 2. The drag area, by the rest shape: sphere, else projection, else silhouette.
+  double sphere_worst = 0, projection_worst = 0;
   {
     const Faces& F = env.rest.F();
     const Vertices& X0 = env.rest.V();
     SilhouetteCaster caster(F, env.rest.num_vertices());
     caster.update(X0);
     const double sphere = equal_volume_sphere_area(enclosed_volume(X0, F));
-    double sphere_worst = 0, projection_worst = 0;
     const Eigen::Vector3d dirs[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
                                     Eigen::Vector3d(1, 1, 1).normalized()};
     const SilhouetteOptions fine = SilhouetteCaster::options_for_accuracy(std::min(1e-3, share / 4));
@@ -236,8 +251,62 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   const double radius = std::cbrt(3.0 * env.rest_volume / (4.0 * kPi));
   const double error0 = 2.0 * series_difference(coarse, half, radius);  // first order: e(dt0) = 2 |q(dt0) − q(dt0/2)|
   const double C = std::max(error0 / dt0, 1e-12);
-  double dt_implicit = std::clamp(share / C, std::min(1e-5, dt0), dt0);
-  dt_implicit = std::min(dt_implicit, s.duration / 20);
+
+  // 3b. The mesh and dt together. The three errors add (at worst), so the tolerance need not be
+  // split in equal thirds: with the drag's own error e_d (what the chosen method misses at rest;
+  // the silhouette's accuracy), every mesh offered (icosphere levels 2..6, or 0..2 more midpoint
+  // subdivisions, which keep the surface and so e_d) leaves tol − e_mesh − e_d for the time,
+  // dt = that / C (at most dt0), and the predicted work is its vertices / dt: the least work is
+  // chosen. (Equal thirds chose level 3 at dt 8 ms for the default scene at 5%, 8.8x the work of
+  // level 2 at 16 ms, which met it too: model_selection_test's sweep.) Where no mesh leaves
+  // room, the tol/3 choice above stands, with the time's share.
+  const double drag_error = c.drag_area == "sphere" ? sphere_worst : c.drag_area == "projection" ? projection_worst : share;
+  const double dt_floor = std::min(1e-5, dt0);
+  auto dt_for = [&](double budget) { return std::min(std::clamp(budget / C, dt_floor, dt0), s.duration / 20); };
+  double time_share = share;
+  {
+    struct MeshOption {
+      int level, extra;
+      double error, vertices;
+    };
+    std::vector<MeshOption> options;
+    if (given >= 0) {
+      for (int L = 2; L <= std::min(6, kMaxIcosphereLevel); ++L)
+        options.push_back({L, 0, mesh_error(L), 10.0 * std::pow(4.0, L) + 2.0});
+    } else {
+      for (int extra = 0; extra <= 2 && scene.subdivide + extra < 4; ++extra)
+        options.push_back({-1, extra, err0 * std::pow(4.0, -extra), base_vertices * std::pow(4.0, extra)});
+    }
+    const MeshOption* best = nullptr;
+    double best_work = 0;
+    for (const MeshOption& o : options) {
+      const double budget = tol - o.error - drag_error;
+      if (!(budget > 0)) continue;
+      const double work = o.vertices / dt_for(budget);
+      if (!best || work < best_work) {
+        best = &o;
+        best_work = work;
+      }
+    }
+    if (best) {
+      time_share = tol - best->error - drag_error;
+      const std::string joint = fmt("; with the drag's %.2g and the time's C dt, the least work within %.3g in all is ", drag_error, tol);
+      if (given >= 0 && best->level != c.level) {
+        c.mesh_reason = fmt("icosphere level %.0f: its volume error 0.55 * 4^-L = %.2g leaves %.2g for the time", best->level,
+                            best->error, time_share) +
+                        joint + fmt("there (the equal share tol/3 = %.2g would take level %.0f)", share, c.level);
+        c.level = best->level;
+        c.predicted_mesh_error = best->error;
+        s.mesh = "icosphere:" + std::to_string(best->level);
+      } else if (given < 0 && scene.subdivide + best->extra != c.subdivide) {
+        c.mesh_reason += joint + fmt("%.0f more subdivision(s), error %.2g", best->extra, best->error);
+        s.subdivide = scene.subdivide + best->extra;
+        c.subdivide = s.subdivide;
+        c.predicted_mesh_error = best->error;
+      }
+    }
+  }
+  double dt_implicit = dt_for(time_share);
 
   Scene implicit_scene = s;
   implicit_scene.solver.integrator = Integrator::ImplicitEuler;
@@ -292,7 +361,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       explicit_problem = fmt("popped in the pilot at t = %.3g s, where implicit Euler did not", run.empty() ? 0.0 : run.back().time);
     else if (explicit_problem.empty()) {
       const double e = series_difference(run, half, radius);
-      if (e > share + error0 / 2) explicit_problem = fmt("differed from the implicit pilot by %.2g in the pilot", e);
+      if (e > time_share + error0 / 2) explicit_problem = fmt("differed from the implicit pilot by %.2g in the pilot", e);
     }
   }
 
@@ -318,7 +387,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       const std::vector<SeriesSample> b2 = sample_run(bp, cache.of(bp), dt0);
       e2 = std::max(4.0 / 3.0 * series_difference(b1, b2, radius), 1e-12 * dt0);
       if (e2 < C * dt0) {
-        bdf2_scene.solver.dt = std::min(std::clamp(share / e2 * dt0, std::min(1e-5, dt0), dt0), s.duration / 20);
+        bdf2_scene.solver.dt = std::min(std::clamp(time_share / e2 * dt0, dt_floor, dt0), s.duration / 20);
         const double cost = time_per_step(bdf2_scene, cache.of(bdf2_scene), 5) * (s.duration / bdf2_scene.solver.dt);
         bdf = {bdf.integrator, bdf2_scene.solver.dt, cost, e2 * bdf2_scene.solver.dt / dt0, false, true, "", true};
       } else {
@@ -346,7 +415,7 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   c.dt = chosen.solver.dt;
   c.predicted_time_error = pick_bdf2 ? bdf.predicted_time_error : pick_implicit ? C * dt_implicit : 0.0;
   c.time_reason = fmt("implicit Euler error C dt with C = %.3g /s (pilot at dt %.3g and %.3g)", C, dt0, dt0 / 2) +
-                  fmt(": dt %.3g for the share %.2g", dt_implicit, share) +
+                  fmt(": dt %.3g for the time's share %.2g", dt_implicit, time_share) +
                   (dt_implicit >= dt0 * (1 - 1e-12) ? " (capped at the pilot's dt)" : "") +
                   (explicit_problem.empty()
                        ? fmt("; predicted %.3g s against %.3g s for symplectic Euler at half its limit (dt %.3g)", implicit_cost,

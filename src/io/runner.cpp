@@ -86,6 +86,7 @@ std::string detail::summary_json(const RunSummary& s) {
   j["solver"] = {{"integrator", s.integrator},
                  {"dt", s.dt},
                  {"substeps", s.substeps},
+                 {"halved_steps", s.halved_steps},
                  {"stability_limit", s.stability_limit}};
   j["drag_area"] = {{"method", s.drag_area},
                     {"reason", s.drag_reason},
@@ -414,6 +415,7 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
     }
     if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(sim.steps()) + " steps";
     s.steps = sim.steps();
+    s.halved_steps = sim.implicit_halved_steps();
     s.simulated_time = sim.time();
     {
       // Every drag-area method on the final shape, along the final relative flow.
@@ -512,6 +514,13 @@ std::string format_report(const RunSummary& s) {
                     s.max_exchange_number, 0.1 * s.dt / s.max_exchange_number);
       o << line;
     }
+  }
+  if (s.halved_steps > 0) {
+    std::snprintf(line, sizeof line,
+                  "note       %ld implicit steps were taken in halves (their Newton solve failed at the whole step); a smaller\n"
+                  "           dt avoids the retries where they are many\n",
+                  s.halved_steps);
+    o << line;
   }
   std::snprintf(line, sizeof line, "cost       %ld steps in %.2f s wall (%.3f ms per step)\noutput     %s/: summary.json, timeseries.csv, %ld frames\n",
                 s.steps, s.wall_time, s.steps ? 1e3 * s.wall_time / static_cast<double>(s.steps) : 0.0, printable(s.out_dir).c_str(), s.frames);

@@ -225,6 +225,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
       }
       s.drag_requests += b.drag_requests();
       s.drag_evaluations += b.drag_evaluations();
+      s.halved_steps += b.implicit_halved_steps();
     }
     if (any_popped() && s.status == "completed") s.status = "popped";
     if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(world.steps()) + " steps";

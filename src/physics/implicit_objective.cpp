@@ -21,9 +21,10 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
                                    const Eigen::VectorXd& mass, double h, double c_edge,
                                    const double* lengths_n, int threads,
                                    const ImplicitDissipation& dissipation) {
-  // a linearisation kept from an earlier step (the chord step) belongs to this mesh and gas only
+  // a linearisation kept from an earlier step (the chord step) belongs to this mesh, gas and h
+  // only (its blocks hold the damping's c/h)
   if (env_ != &env || (gas_ == nullptr) != (gas == nullptr) || Xl_.rows() != x_n.rows() ||
-      lateral_.size() != env.rest.edges().rows())
+      lateral_.size() != env.rest.edges().rows() || h != h_)
     Xl_.resize(0, 3);
   env_ = &env;
   threads_ = threads;

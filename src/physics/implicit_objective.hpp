@@ -62,6 +62,8 @@ class ImplicitObjective final : public Objective {
   double value(const Vertices& X) override { return gradient(X, scratch_); }
   double gradient(const Vertices& X, Vertices& G) override;
   void linearize(const Vertices& X) override;
+  /// Drops the kept linearisation (after a failed solve: the point it was taken at is no guide).
+  void forget_linearization() { Xl_.resize(0, 3); }
   void hessian_times(const Vertices& P, Vertices& out) override;
   Eigen::VectorXd hessian_diagonal()
       override;  // not used by Newton: precondition() is block Jacobi

@@ -23,7 +23,7 @@ namespace balloon {
 using detail::chunk_range;
 using detail::num;
 
-void Simulation::Impl::implicit_step(double h) {
+bool Simulation::Impl::implicit_step(double h, std::string* failure) {
   if (!implicit_) implicit_ = std::make_unique<detail::ImplicitWorkspace>();
   detail::ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
@@ -49,8 +49,6 @@ void Simulation::Impl::implicit_step(double h) {
       xb[q] = (4.0 * x[q] - xp[q]) / 3.0;
       vb[q] = (4.0 * v[q] - vp[q]) / 3.0;
     }
-  } else {
-    ++w.backward_euler;
   }
   const Vertices& X_from = bdf2 ? w.x_b : X_;   // x_n (backward Euler) or x_b
   const Vertices& V_from = bdf2 ? w.v_b : Vel_;  // v_n or v_b
@@ -180,10 +178,13 @@ void Simulation::Impl::implicit_step(double h) {
   }
   newton_iterations_ += r.iterations;
   cg_iterations_ += r.cg_iterations;
-  if (!r.converged)
-    diverge(h, "the Newton solve of the implicit step did not converge (|grad| " +
-                   num(r.gradient_norm) + " N after " + std::to_string(r.iterations) +
-                   " iterations)");
+  if (!r.converged) {
+    // X_, Vel_ and the history are as they were: the caller may take the step in halves
+    w.objective.forget_linearization();
+    *failure = "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) +
+               " N after " + std::to_string(r.iterations) + " iterations)";
+    return false;
+  }
   if (keep_history) {
     // the history for the next step: x_n, v_n and what the step took at x_n
     w.v_prev = Vel_;
@@ -236,6 +237,8 @@ void Simulation::Impl::implicit_step(double h) {
   }
   w.finite = std::isfinite(mv2);  // v, and so x, are finite
   w.internal = std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total));
+  if (!bdf2) ++w.backward_euler;
+  return true;
 }
 
 }  // namespace balloon

@@ -76,6 +76,7 @@ long Simulation::drag_evaluations() const { return impl_->drag_ ? impl_->drag_->
 int Simulation::implicit_newton_iterations() const { return impl_->newton_iterations_; }
 int Simulation::implicit_cg_iterations() const { return impl_->cg_iterations_; }
 long Simulation::backward_euler_steps() const { return impl_->implicit_ ? impl_->implicit_->backward_euler : 0; }
+long Simulation::implicit_halved_steps() const { return impl_->halved_steps_; }
 void Simulation::set_state(const Vertices& X, const Vertices& Vel) { impl_->set_state(X, Vel); }
 void Simulation::set_moles(double moles) { impl_->set_moles(moles); }
 
@@ -149,12 +150,8 @@ Eigen::Vector3d Simulation::Impl::whole_force(const Vertices& X, const Eigen::Ve
   return whole;
 }
 
-void Simulation::Impl::substep(double h) {
+void Simulation::Impl::update_vertex_masses() {
   const Eigen::Index n = X_.rows();
-  const bool fused = !is_implicit(opt_.integrator);
-  // Backward Euler and BDF2 take the gas at the end of the step (pressure and mass): the inflow
-  // goes in first. The explicit integrators take it at the start, and add the inflow after the move.
-  if (!fused && opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   const double gas_mass = popped() ? 0.0 : gas_.mass();
   if (gas_mass != inv_mass_gas_ || inv_mass_.size() != n) {
     inv_mass_.resize(n);
@@ -165,19 +162,49 @@ void Simulation::Impl::substep(double h) {
     }
     inv_mass_gas_ = gas_mass;
   }
-  if (fused) {
-    fused_substep(h);
-    if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
-  } else {
-    implicit_step(h);
-    ++steps_state_;  // X_ moved
-    implicit_->volume_state = steps_state_;
-    if (opt_.integrator == Integrator::Bdf2) implicit_->history_state = steps_state_;
-  }
-  time_ += h;
-  if (fused) check_state(h, fused_finite_, fused_volume_, fused_internal_);
-  else check_state(h, implicit_->finite, implicit_->volume, implicit_->internal);
 }
+
+void Simulation::Impl::substep(double h) {
+  if (is_implicit(opt_.integrator)) {
+    implicit_substep(h, 0);
+    return;
+  }
+  // The explicit integrators take the gas at the start of the step, and add the inflow after
+  // the move.
+  update_vertex_masses();
+  fused_substep(h);
+  if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
+  time_ += h;
+  check_state(h, fused_finite_, fused_volume_, fused_internal_);
+}
+
+void Simulation::Impl::implicit_substep(double h, int halvings) {
+  // Backward Euler and BDF2 take the gas at the end of the step (pressure and mass): the inflow
+  // goes in first.
+  const double n0 = gas_.moles;
+  if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
+  update_vertex_masses();
+  std::string failure;
+  if (!implicit_step(h, &failure)) {
+    // A step whose Newton solve fails (a slack envelope snapping taut, a foil unfolding: the
+    // start x̃ lies too far from the minimiser) is taken as two steps of h/2, each of which may
+    // halve again. The state is still x_n, so only the inflow is undone. (BDF2 restarts with a
+    // backward Euler step after it: its history holds another h.)
+    gas_.moles = n0;
+    if (halvings >= kMaxHalvings)
+      diverge(h, failure + ", with the step halved " + std::to_string(halvings) + " times");
+    ++halved_steps_;
+    implicit_substep(h / 2, halvings + 1);
+    implicit_substep(h / 2, halvings + 1);
+    return;
+  }
+  ++steps_state_;  // X_ moved
+  implicit_->volume_state = steps_state_;
+  if (opt_.integrator == Integrator::Bdf2) implicit_->history_state = steps_state_;
+  time_ += h;
+  check_state(h, implicit_->finite, implicit_->volume, implicit_->internal);
+}
+
 void Simulation::Impl::step() {
   const double h = opt_.dt / opt_.substeps;
   const bool fused = !is_implicit(opt_.integrator);

@@ -81,7 +81,15 @@ class Simulation::Impl {
   Eigen::Vector3d whole_force(const Vertices& X, const Eigen::Vector3d& centroid, const Eigen::Vector3d& velocity,
                               double volume);  // gravity, buoyancy, drag on the whole balloon, N
   Eigen::Vector3d gravity_buoyancy(double air_density, double volume) const;  // N
-  void implicit_step(double h);
+  /// One backward Euler or BDF2 step of h. Returns false, with X_, Vel_ and the BDF2 history
+  /// untouched and the reason in `failure`, when its Newton solve does not converge.
+  bool implicit_step(double h, std::string* failure);
+  /// implicit_step, with the inflow and the vertex masses before it and the check after it; a
+  /// step whose Newton solve fails is taken as two of h/2 instead, down to h / 2^kMaxHalvings.
+  void implicit_substep(double h, int halvings);
+  static constexpr int kMaxHalvings = 4;
+  long halved_steps_ = 0;  // implicit substeps retried as two halves (every failure counts)
+  void update_vertex_masses();
   [[noreturn]] void diverge(double h, const std::string& why);
   double ambient_pressure() const;
   double force_scale(const Vertices& X) const;  // largest Σ |force magnitudes| on a vertex

@@ -125,3 +125,87 @@ TEST_CASE("An imported envelope gets the midpoint subdivisions its edge length n
   CHECK(tighter.subdivide == 2);
   fs::remove_all(dir);
 }
+
+namespace {
+/// One model of a sweep: its error against a fixed fine reference and what it cost.
+struct SweepRow {
+  std::string model;
+  double error = 0;
+  RunWork work;
+};
+
+/// The sweep the issue asks for: every candidate (mesh × dt, implicit Euler) and the chosen model
+/// run against one fine reference; the cheapest candidate within the tolerance (by counted work)
+/// is what a perfect selection would pick, and the chosen model must meet the tolerance at no more
+/// than twice its work. Counted work, not time: a unit test must not depend on the machine's load
+/// (`passes` in RunWork; the wall times agree with it within the run-to-run noise).
+void check_against_sweep(const Scene& asked, double tol, const std::vector<std::string>& meshes,
+                         const std::vector<double>& dts, const Scene& reference) {
+  ModelChoice c;
+  const Scene chosen = choose_model(asked, tol, &c);
+  std::cout << format_choice(c);
+  const double every = 0.01;
+  const auto ref = sample_run(reference, every);
+  REQUIRE(ref.size() > 10);
+  const double radius = std::cbrt(3.0 * ref.front().volume / (4.0 * 3.14159265358979323846));
+  auto run = [&](const Scene& s, const std::string& label) {
+    SweepRow r;
+    r.model = label;
+    const auto a = sample_run(s, every, &r.work);
+    r.error = series_difference(a, ref, radius);
+    std::printf("  %-44s error %.4f  steps %6ld  newton %6ld  cg %7ld  passes %.3g\n", label.c_str(), r.error,
+                r.work.steps, r.work.newton, r.work.cg, r.work.passes);
+    return r;
+  };
+  std::vector<SweepRow> rows;
+  for (const std::string& mesh : meshes)
+    for (double dt : dts) {
+      Scene s = chosen;
+      s.mesh = mesh;
+      s.solver.integrator = Integrator::ImplicitEuler;
+      s.solver.dt = dt;
+      s.solver.substeps = 1;
+      rows.push_back(run(s, mesh + " implicit_euler dt " + std::to_string(dt)));
+    }
+  const SweepRow mine = run(chosen, "chosen: " + chosen.mesh + " " + integrator_name(chosen.solver.integrator) +
+                                        " dt " + std::to_string(chosen.solver.dt));
+  const SweepRow* cheapest = nullptr;
+  for (const SweepRow& r : rows)
+    if (r.error <= tol && (!cheapest || r.work.passes < cheapest->work.passes)) cheapest = &r;
+  REQUIRE(cheapest != nullptr);  // the sweep reaches the tolerance somewhere
+  INFO(asked.name << ": chosen error " << mine.error << " (tolerance " << tol << "), " << mine.work.passes
+                  << " passes; cheapest in the sweep within the tolerance: " << cheapest->model << ", "
+                  << cheapest->work.passes << " passes, error " << cheapest->error);
+  std::printf("  chosen / cheapest within the tolerance (%s): %.2f x the work\n", cheapest->model.c_str(),
+              mine.work.passes / cheapest->work.passes);
+  CHECK(mine.error <= tol);
+  CHECK(mine.work.passes <= 2.0 * cheapest->work.passes);
+}
+}  // namespace
+
+TEST_CASE("The model chosen for a tolerance meets it at no more than twice the cheapest model's work: default scene", "[io][model][sweep]") {
+  Scene s = default_scene();
+  s.duration = 1.0;
+  // the reference: finer than every candidate in mesh and dt, strict Newton, the silhouette
+  Scene ref = s;
+  ref.mesh = "icosphere:4";
+  ref.solver.integrator = Integrator::ImplicitEuler;
+  ref.solver.dt = 5e-4;
+  ref.solver.implicit_tolerance = 1e-10;
+  ref.drag_area = "silhouette";
+  ref.drag_accuracy = 1e-3;
+  check_against_sweep(s, 0.05, {"icosphere:2", "icosphere:3"}, {0.016, 0.008, 0.004, 0.002}, ref);
+}
+
+TEST_CASE("The model chosen for a tolerance meets it at no more than twice the cheapest model's work: imported bear in a breeze", "[io][model][sweep]") {
+  Scene s = load_scene(std::string(BALLOON_SOURCE_DIR) + "/scenes/bear_breeze.json");
+  s.duration = 0.15;
+  // the reference: the mesh as imported (one more subdivision would make it 4x larger at a
+  // quarter of the dt: too slow for a unit test), a quarter of the finest candidate's dt
+  Scene ref = s;
+  ref.solver.dt = 2.5e-4;
+  ref.solver.implicit_tolerance = 1e-10;
+  ref.drag_area = "silhouette";
+  ref.drag_accuracy = 1e-3;
+  check_against_sweep(s, 0.05, {s.mesh}, {0.004, 0.002, 0.001}, ref);
+}

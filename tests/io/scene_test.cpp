@@ -433,3 +433,59 @@ TEST_CASE("material.density sets the envelope's mass from its thickness and area
   CHECK(env.total_mass == Approx(sphere * (1 - 4.8e-3)).epsilon(5e-4));
   CHECK(env.membrane.has_value());
 }
+
+TEST_CASE("Every scene in scenes/ runs its first steps", "[scene][runner]") {
+  // The shipped scenes are what a new user runs first: each must load and step (the heart foil
+  // once diverged at its second step, at its own dt).
+  int scenes = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(BALLOON_SOURCE_DIR) / "scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    Scene s = load_scene(entry.path().string());
+    s.duration = 6 * s.solver.dt;
+    s.tolerance = 0;
+    const fs::path out = fs::temp_directory_path() / ("balloon_scenes_" + entry.path().stem().string() + "_" + std::to_string(::getpid()));
+    RunOptions ro;
+    ro.out_dir = out.string();
+    const RunSummary r = run_scene(s, ro);
+    INFO(entry.path().filename().string() << ": " << r.status << " " << r.message);
+    CHECK((r.status == "completed" || r.status == "popped"));
+    CHECK(r.steps == 6);
+    fs::remove_all(out);
+    ++scenes;
+  }
+  CHECK(scenes >= 10);
+}
+
+TEST_CASE("An implicit step whose Newton solve fails at h is taken as two steps of h/2: the heart foil at its dt", "[scene][runner][implicit]") {
+  // The foil, filled to 400 Pa in a side wind, starts to unfold at its second step, and Newton
+  // does not converge from x~ within 50 iterations at h = 2 ms. That step must be two steps of
+  // h/2 from the same state: the same as a run at dt = h/2 started from the state after step 1.
+  Scene s = load_scene(std::string(BALLOON_SOURCE_DIR) + "/scenes/heart_foil.json");
+  s.drag_area = "sphere";  // no drag-area cache whose history differs between the two routes
+  // The unfolding foil is soft: at the default Newton tolerance (1e-9 of a force scale each run
+  // takes at its own start) two solves of the same step end up to 5e-5 m apart, a sixth of the
+  // step's motion; at 1e-10 they agree to 2e-9 m.
+  s.solver.implicit_tolerance = 1e-10;
+  Simulation a = make_scene_simulation(s);
+  a.step();
+  REQUIRE(a.implicit_halved_steps() == 0);
+  const Vertices X1 = a.positions(), V1 = a.velocities();
+  a.step();
+  REQUIRE(a.implicit_halved_steps() == 1);
+  CHECK(a.time() == Approx(2 * s.solver.dt).epsilon(1e-12));
+  Scene half = s;
+  half.solver.dt = s.solver.dt / 2;
+  Simulation b = make_scene_simulation(half);
+  b.set_state(X1, V1);
+  b.step();
+  b.step();
+  CHECK(b.implicit_halved_steps() == 0);
+  const double apart = (a.positions() - b.positions()).rowwise().norm().maxCoeff();
+  const double moved = (a.positions() - X1).rowwise().norm().maxCoeff();
+  INFO("largest vertex distance between the routes " << apart << " m; the step moved a vertex up to " << moved << " m");
+  CHECK(apart <= 1e-4 * moved);
+  // and the run goes on (it used to stop here): 0.05 s, the foil unfolding
+  for (int k = 2; k < 25; ++k) a.step();
+  CHECK(a.time() == Approx(0.05).epsilon(1e-9));
+  CHECK(a.diagnostics().volume > 0);
+}

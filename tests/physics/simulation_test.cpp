@@ -543,3 +543,34 @@ TEST_CASE("Implicit Euler is first order on the rising, drifting balloon: the er
     CHECK(ratio < 2.1);
   }
 }
+
+TEST_CASE("An implicit step whose Newton solve fails even at h/16 throws and leaves the last good state", "[physics][dynamics][implicit]") {
+  // A Newton tolerance no solve can reach (1e-30 of the force scale, below rounding): the step
+  // fails at h, is retried in halves down to h/16, and then stops with the divergence message;
+  // the state, the time and the gas stay those before the step.
+  const EnvelopeModel env = balloon_model(2, 350);
+  const Gas gas = fill(env, 1.5);
+  SimulationOptions o;
+  o.integrator = Integrator::ImplicitEuler;
+  o.dt = 0.004;
+  o.inflow = 1e-3;  // mol/s: the inflow of the failed step must be undone too
+  o.implicit_tolerance = 1e-30;
+  Simulation sim = breathing(env, gas, o);
+  const Vertices X0 = sim.positions(), V0 = sim.velocities();
+  const double n0 = sim.gas().moles;
+  std::string message;
+  try {
+    sim.step();
+  } catch (const SolverDiverged& e) {
+    message = e.what();
+  }
+  INFO(message);
+  CHECK_THAT(message, Catch::Contains("did not converge") && Catch::Contains("halved 4 times") &&
+                          Catch::Contains("Step h = 0.00025 s"));
+  CHECK(sim.implicit_halved_steps() == 4);  // h, h/2, h/4 and h/8 each failed once, then h/16
+  CHECK(sim.time() == 0.0);
+  CHECK(sim.steps() == 0);
+  CHECK(sim.gas().moles == n0);
+  CHECK((sim.positions() - X0).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((sim.velocities() - V0).cwiseAbs().maxCoeff() == 0.0);
+}

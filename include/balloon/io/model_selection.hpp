@@ -4,7 +4,8 @@
 /// the drag-area method, the integrator and its dt, with the reasons and the predicted cost of
 /// the alternatives.
 ///
-/// The tolerance is split in three equal shares, one per error source, each from its own model:
+/// The tolerance is first split in three equal shares, one per error source, each from its own
+/// model; then the mesh and dt are chosen together (below):
 ///  - mesh: an icosphere of level L misses the sphere's volume by e(L) = 0.55 · 4^−L (fitted to
 ///    `balloon check icosphere:L` for L = 3..6: 8.6e−3, 2.2e−3, 5.4e−4, 1.4e−4); the coarsest L
 ///    in 2..6 with e(L) ≤ tol/3. An imported mesh keeps its surface; the number of midpoint
@@ -28,6 +29,13 @@
 ///    error e2 at dt0 from a pilot pair of its own, taken to fall only in proportion to dt below
 ///    dt0 (one pair cannot show second order), and a candidate only where e2 is below implicit
 ///    Euler's C dt0; the cheapest candidate by predicted wall time is chosen.
+/// The mesh and dt together: the three errors add at worst, so with the drag method's own error
+/// e_d at rest (the silhouette's accuracy for the silhouette), every mesh offered (icosphere
+/// levels 2..6, or 0..2 more subdivisions) leaves tol − e_mesh − e_d for the time, dt = that / C
+/// (at most dt0), and the one of least predicted work, vertices / dt, is chosen (equal thirds chose
+/// 8.8x the work the default scene needed at 5%; model_selection_test sweeps mesh and dt against a
+/// fine reference and checks the chosen model is within 2x of the cheapest that meets the
+/// tolerance, by counted work).
 /// The errors are measured on V(t), the gauge pressure p(t) − p_amb and the centroid x(t),
 /// relative to max V, max |gauge| and max(radius, distance travelled), over the time both runs
 /// are intact (the pop time itself is set by the largest edge strain, which depends on the mesh).
@@ -75,9 +83,20 @@ struct SeriesSample {
 };
 double series_difference(const std::vector<SeriesSample>& a, const std::vector<SeriesSample>& reference, double radius);
 
+/// What a run cost, counted rather than timed (so it does not depend on the machine's load):
+/// steps, Newton iterations and CG products, and passes = vertices × (2 substeps + 2 Newton
+/// iterations + CG products) for an implicit run (each substep sets up and evaluates its start,
+/// each Newton iteration a linearisation and a line-search gradient, each CG product a Hessian
+/// product: about one pass over the mesh each), vertices × substeps for an explicit one.
+struct RunWork {
+  long vertices = 0, steps = 0, newton = 0, cg = 0;
+  double passes = 0;
+};
+
 /// Runs `scene` (through make_scene_simulation) and samples it every `every` seconds until its
-/// duration or its pop. Throws SolverDiverged as the simulation does.
-std::vector<SeriesSample> sample_run(const Scene& scene, double every);
+/// duration or its pop; with `work`, what the run cost. Throws SolverDiverged as the simulation
+/// does.
+std::vector<SeriesSample> sample_run(const Scene& scene, double every, RunWork* work = nullptr);
 
 /// The scene with its model chosen for `tolerance` (0 < tolerance < 1), and the choice. The
 /// output intervals (frame_every, series_every, in steps) are rescaled to the chosen dt, so they

@@ -54,6 +54,7 @@ struct RunSummary {
   double final_sphere_area = 0, final_projection_area = 0, final_silhouette_area = 0;
   Eigen::Vector3d final_flow = Eigen::Vector3d::Zero();  ///< unit vector of (velocity − wind)
   long steps = 0;
+  long halved_steps = 0;       ///< implicit substeps retried as two of h/2 (Newton failed at h)
   double simulated_time = 0;   ///< s
   double wall_time = 0;        ///< s
   std::optional<PopEvent> pop;

@@ -154,6 +154,10 @@ class Simulation {
   /// Implicit steps taken as one backward Euler step: every implicit_euler step; with bdf2 its
   /// first step and each restart (after a pop, set_state, or a failed substep).
   long backward_euler_steps() const;
+  /// Implicit substeps whose Newton solve failed and that were taken as two of half the length
+  /// instead, counting each failure (a step of h whose halves fail again counts 3); down to
+  /// h/16: beyond that the step throws SolverDiverged.
+  long implicit_halved_steps() const;
 
   /// True when the library was built with OpenMP, so `threads` > 1 really runs in parallel.
   static bool threads_available();
