@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 
 #include "balloon/errors.hpp"
@@ -56,13 +57,16 @@ class EnvelopeCache {
 };
 
 /// Runs `scene` on `env` and samples it every `every` seconds until its duration or its pop.
+/// With `on_sample`, it is called with the simulation at every sample.
 std::vector<SeriesSample> sample_run(const Scene& scene, const EnvelopeModel& env, double every,
-                                     RunWork* work = nullptr) {
+                                     RunWork* work = nullptr,
+                                     const std::function<void(const Simulation&)>& on_sample = {}) {
   Simulation sim = make_scene_simulation(scene, env, scene_gas(scene, env));
   std::vector<SeriesSample> out;
   auto sample = [&] {
     const Diagnostics d = sim.diagnostics();
     out.push_back({d.time, d.volume, d.gauge, d.centroid});
+    if (on_sample) on_sample(sim);
   };
   sample();
   const long samples = static_cast<long>(std::floor(scene.duration / every + 1e-9));
@@ -207,21 +211,6 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       sphere_worst = std::max(sphere_worst, std::abs(sphere / a - 1.0));
       projection_worst = std::max(projection_worst, std::abs(face_projection_area(X0, F, d) / a - 1.0));
     }
-    c.drag_accuracy = share;
-    if (sphere_worst <= share) {
-      c.drag_area = "sphere";
-      c.drag_reason = fmt("sphere: the equal-volume sphere is within %.2g of the silhouette at rest (share %.2g)", sphere_worst, share);
-    } else if (projection_worst <= share) {
-      c.drag_area = "projection";
-      c.drag_reason = fmt("projection: the sphere misses by %.2g, the face projection agrees with the silhouette to %.2g (convex)",
-                          sphere_worst, projection_worst);
-    } else {
-      c.drag_area = "silhouette";
-      c.drag_reason = fmt("silhouette at accuracy %.2g: the sphere misses by %.2g and the face projection by %.2g (concave)", share,
-                          sphere_worst, projection_worst);
-    }
-    s.drag_area = c.drag_area;
-    s.drag_accuracy = share;
   }
 
   // 3. Time: implicit Euler's C from a pilot pair, against symplectic Euler at half its limit.
@@ -236,10 +225,38 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   // envelope at large steps); the chosen dt never exceeds a dt0 the pilot ran at.
   double dt0 = std::min(8e-3, pilot.duration / 50);
   std::vector<SeriesSample> coarse, half;
+  // The drag along the pilot run: at about 20 of its samples, the sphere's and the projection's
+  // error against the silhouette along the flow (v − wind), each weighted by that sample's drag
+  // |u|² A against the largest over the pilot, so an error where the balloon barely moves
+  // through the air (a slack envelope filling in still air) counts for what it costs.
+  struct DragSample {
+    double weight, sphere, projection;
+  };
+  std::vector<DragSample> along;
+  const SilhouetteOptions fine_along = SilhouetteCaster::options_for_accuracy(std::min(1e-3, share / 4));
+  int probe_every = 1, probe_count = 0;
+  std::unique_ptr<SilhouetteCaster> along_caster;
+  auto drag_probe = [&](const Simulation& sim) {
+    if (probe_count++ % probe_every != 0) return;
+    const Faces& F = sim.envelope().rest.F();
+    const Vertices& X = sim.positions();
+    const Eigen::Vector3d u = sim.velocities().transpose() * sim.envelope().weight - pilot.environment.wind;
+    if (!(u.squaredNorm() > 0)) return;
+    if (!along_caster) along_caster = std::make_unique<SilhouetteCaster>(F, sim.envelope().rest.num_vertices());
+    along_caster->update(X);
+    const Eigen::Vector3d d = u.normalized();
+    const double a = along_caster->area(d, fine_along).area;
+    if (!(a > 0)) return;
+    along.push_back({u.squaredNorm() * a, std::abs(equal_volume_sphere_area(enclosed_volume(X, F)) / a - 1.0),
+                     std::abs(face_projection_area(X, F, d) / a - 1.0)});
+  };
   for (int attempt = 0;; ++attempt) {
     try {
       pilot.solver.dt = dt0;
-      coarse = sample_run(pilot, cache.of(pilot), dt0);
+      along.clear();
+      probe_count = 0;
+      probe_every = std::max(1, static_cast<int>(pilot.duration / dt0 / 20));
+      coarse = sample_run(pilot, cache.of(pilot), dt0, nullptr, drag_probe);
       pilot.solver.dt = dt0 / 2;
       half = sample_run(pilot, cache.of(pilot), dt0);
       break;
@@ -247,6 +264,44 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
       if (attempt >= 6) throw;
       dt0 /= 2;
     }
+  }
+  // The drag method: by the worst weighted error along the pilot (for an icosphere the whole run
+  // at level 2; for an imported mesh its first 0.1 s), and by the rest shape where the pilot saw
+  // no flow. The rest shape alone misjudged both ways: a slack envelope that fills into a sphere
+  // is far from it at rest and close later, and a balloon that deforms in the wind the opposite.
+  {
+    double w_max = 0;
+    for (const DragSample& d : along) w_max = std::max(w_max, d.weight);
+    double sphere_along = 0, projection_along = 0;
+    for (const DragSample& d : along) {
+      sphere_along = std::max(sphere_along, d.sphere * d.weight / w_max);
+      projection_along = std::max(projection_along, d.projection * d.weight / w_max);
+    }
+    const bool seen = w_max > 0;
+    const double sphere_error = seen ? sphere_along : sphere_worst;
+    const double projection_error = seen ? projection_along : projection_worst;
+    const std::string where =
+        seen ? fmt("along the pilot's flow (%.0f samples, each weighted by its drag; at rest along the axes: sphere %.2g, "
+                   "projection %.2g)",
+                   static_cast<double>(along.size()), sphere_worst, projection_worst)
+             : std::string("at rest along the axes and a diagonal (the pilot saw no flow)");
+    c.drag_accuracy = share;
+    if (sphere_error <= share) {
+      c.drag_area = "sphere";
+      c.drag_reason = fmt("sphere: the equal-volume sphere is within %.2g of the silhouette (share %.2g) ", sphere_error, share) + where;
+    } else if (projection_error <= share) {
+      c.drag_area = "projection";
+      c.drag_reason = fmt("projection: the sphere misses by %.2g, the face projection agrees with the silhouette to %.2g ",
+                          sphere_error, projection_error) + where;
+    } else {
+      c.drag_area = "silhouette";
+      c.drag_reason = fmt("silhouette at accuracy %.2g: the sphere misses by %.2g and the face projection by %.2g ", share,
+                          sphere_error, projection_error) + where;
+    }
+    s.drag_area = c.drag_area;
+    s.drag_accuracy = share;
+    sphere_worst = sphere_error;
+    projection_worst = projection_error;
   }
   const double radius = std::cbrt(3.0 * env.rest_volume / (4.0 * kPi));
   const double error0 = 2.0 * series_difference(coarse, half, radius);  // first order: e(dt0) = 2 |q(dt0) − q(dt0/2)|

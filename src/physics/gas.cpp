@@ -1,6 +1,7 @@
 #include "balloon/physics/gas.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "balloon/physics/atmosphere.hpp"
 
@@ -21,7 +22,9 @@ double Gas::dpressure_dvolume(double V) const {
 }
 
 double Gas::energy(double V) const {
-  // Isothermal: U = −nRT ln V. Adiabatic: U = p V / (γ − 1) (internal energy of the gas).
+  // Isothermal: U = −nRT ln V. Adiabatic: U = p V / (γ − 1) (internal energy of the gas). Both
+  // grow without bound as V → 0+: an inverted or collapsed envelope has +∞.
+  if (!(V > 0)) return std::numeric_limits<double>::infinity();
   if (law == Law::Isothermal) return -moles * kGasConstant * temperature * std::log(V);
   return pressure(V) * V / (gamma - 1.0);
 }

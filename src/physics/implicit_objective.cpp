@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "physics/forces.hpp"
@@ -135,8 +136,14 @@ double ImplicitObjective::gradient(const Vertices& X, Vertices& G) {
   have_volume_ = gas;
   if (gas) {
     volume_ = (six_half[0] + six_half[1]) / 6.0;
-    energy += gas_->energy(volume_) + p_amb_ * volume_;
-    gauge = gas_->pressure(volume_) - p_amb_;  // ∂U/∂x = −(p − p_amb) ∇V
+    // An inverted or collapsed envelope (a line-search trial on a slack one) has no gas energy:
+    // it is +∞ (−nRT ln V as V → 0+), and the line search backs off; the gradient stays finite.
+    if (volume_ > 0) {
+      energy += gas_->energy(volume_) + p_amb_ * volume_;
+      gauge = gas_->pressure(volume_) - p_amb_;  // ∂U/∂x = −(p − p_amb) ∇V
+    } else {
+      energy = std::numeric_limits<double>::infinity();
+    }
   }
   const double* x = X.data();
   const double* xt = xt_->data();

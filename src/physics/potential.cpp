@@ -1,5 +1,7 @@
 #include "balloon/physics/potential.hpp"
 
+#include <limits>
+
 #include "balloon/geometry/measures.hpp"
 #include "physics/forces.hpp"
 
@@ -26,6 +28,7 @@ double Potential::gradient(const Vertices& X, Vertices& G) const {
                            : spring_energy(m.edges(), m.rest_lengths(), env_.stiffness, X, &G);
   if (gas_) {
     const double V = enclosed_volume(X, m.F());
+    if (!(V > 0)) return std::numeric_limits<double>::infinity();  // inverted: see Gas::energy
     U += gas_->energy(V) + p_ambient_ * V;
     Vertices GV;
     balloon::volume_gradient(m.F(), X, GV);

@@ -8,6 +8,7 @@
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/io/export.hpp"
+#include "support/files.hpp"
 
 using namespace balloon;
 
@@ -208,4 +209,27 @@ TEST_CASE("The model chosen for a tolerance meets it at no more than twice the c
   ref.drag_area = "silhouette";
   ref.drag_accuracy = 1e-3;
   check_against_sweep(s, 0.05, {s.mesh}, {0.004, 0.002, 0.001}, ref);
+}
+
+TEST_CASE("The model chosen for a tolerance meets it against a fine reference: a flattened envelope filling up with its drag judged along the run", "[io][model]") {
+  // An icosphere squashed to 0.35 of its height, filled from slack and rising: at rest the
+  // equal-volume sphere misses its silhouette by half, along the pilot's flow (weighted by the
+  // drag) by much less, since the envelope rounds out as it starts to move. The drag method
+  // must say it was judged along the run, and the chosen model must meet the tolerance against
+  // a reference that uses the silhouette.
+  const std::filesystem::path dir = test::scratch_dir("model_flat");
+  const std::string file = (dir / "flat.ply").string();
+  TriMesh ico = icosphere(3, 0.15);
+  Vertices V = ico.V();
+  V.col(2) *= 0.35;
+  write_mesh(file, V, ico.F(), ExportOptions{});
+  Scene s = default_scene();
+  s.mesh = file;
+  s.duration = 0.3;  // before its pop at about 0.46 s
+  ModelChoice c;
+  choose_model(s, 0.05, &c);
+  INFO(c.drag_reason);
+  CHECK_THAT(c.drag_reason, Catch::Contains("along the pilot's flow"));
+  check_meets(s, 0.05);
+  std::filesystem::remove_all(dir);
 }

@@ -180,3 +180,28 @@ TEST_CASE("The volume Hessian in edge blocks equals differences of the volume gr
     check(s.V, s.F);
   }
 }
+
+TEST_CASE("An inverted envelope has infinite gas energy and no floating-point exception", "[physics][forces]") {
+  // A line-search trial on a slack envelope can turn it inside out; the energy must be +inf there
+  // (the test main traps invalid operations, so a log of a negative volume would fail here).
+  const TriMesh ico = icosphere(2, 0.15);
+  Material m;
+  m.k = 100;
+  const EnvelopeModel env = make_envelope(ico, 0.003, m);
+  for (Gas::Law law : {Gas::Law::Isothermal, Gas::Law::Adiabatic}) {
+    Gas g;
+    g.law = law;
+    g.moles = 0.1;
+    g.temperature = 293.15;
+    if (law == Gas::Law::Adiabatic) g.anchor_adiabatic(101325.0, env.rest_volume);
+    CHECK(g.energy(-1e-3) == std::numeric_limits<double>::infinity());
+    CHECK(g.energy(0.0) == std::numeric_limits<double>::infinity());
+    CHECK(std::isfinite(g.energy(env.rest_volume)));
+    const Potential U(env, &g, 101325.0);
+    const Vertices inverted = -ico.V();  // every point through the centre: V < 0
+    REQUIRE(enclosed_volume(inverted, ico.F()) < 0);
+    CHECK(U.energy(inverted) == std::numeric_limits<double>::infinity());
+    Vertices G;
+    CHECK(U.gradient(inverted, G) == std::numeric_limits<double>::infinity());
+  }
+}

@@ -24,7 +24,8 @@ struct Gas {
   double pressure(double V) const;
   /// dp/dV at volume V, Pa/m³ (negative).
   double dpressure_dvolume(double V) const;
-  /// Potential energy U_gas(V) with −dU_gas/dV = p, J (up to a constant).
+  /// Potential energy U_gas(V) with −dU_gas/dV = p, J (up to a constant); +∞ for V ≤ 0 (an
+  /// inverted or collapsed envelope), without a floating-point exception.
   double energy(double V) const;
   /// Mass of the gas, kg.
   double mass() const { return moles * molar_mass; }
