@@ -115,6 +115,7 @@ add_library(balloon_physics STATIC
   src/physics/gas.cpp
   src/physics/envelope.cpp
   src/physics/forces.cpp
+  src/physics/edge_kernel_avx2.cpp
   src/physics/potential.cpp
   src/physics/newton.cpp
   src/physics/equilibrium.cpp
@@ -135,6 +136,10 @@ endif()
 # No errno from sqrt (nothing reads it): the square roots in the hot loops inline and vectorise
 # without a branch to the library call. Results are unchanged (sqrt is exact either way).
 target_compile_options(balloon_physics PRIVATE ${BALLOON_WARNINGS} -fno-math-errno)
+# The AVX2 edge kernel: its functions carry target("avx2") (chosen at run time; no -mavx2 here, so
+# the build still runs on any x86-64), and no contraction into fused multiply-adds, so its forces
+# stay bit-identical to the scalar kernel's.
+set_source_files_properties(src/physics/edge_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 # --- balloon::balloon: the C++ library as one target (the four static libraries above) ----------
 add_library(balloon_lib INTERFACE)

@@ -5,7 +5,11 @@
 //
 // ns per edge, the minimum of 300 repetitions each (the minimum is what the code costs; load on
 // the machine only adds to it). Rows:
-//   fused          spring_damping_survey: gather, sqrt, division, damping, survey, scatter
+//   fused          spring_damping_survey: gather, sqrt, division, damping, survey, scatter, as
+//                  dispatched (the AVX2 kernel where the CPU has it and BALLOON_SCALAR_KERNELS is
+//                  unset or 0, the scalar one otherwise)
+//   scalar, AVX2   the two implementations it dispatches to, called directly (AVX2: 4 edges
+//                  at a time; its forces, lengths and survey must be bit-identical to scalar's)
 //   arithmetic     the same gathers and arithmetic, forces stored per edge, no scatter
 //   scatter        only the scatter-adds of precomputed edge forces to both vertices
 //   two-phase      arithmetic into per-edge forces, then each vertex gathers its edges' forces
@@ -108,6 +112,26 @@ int main(int argc, char** argv) {
     F_fused.setZero();
     spring_damping_survey(m.edges(), m.rest_lengths(), k, c, X, V, 0, ne, nullptr, L.data(), F_fused);
   });
+  Vertices F_scalar = Vertices::Zero(nv, 3), F_avx2 = F_scalar;
+  std::vector<double> L_scalar(ne), L_avx2(ne);
+  EdgeSurvey s_scalar, s_avx2;
+  const double t_scalar = best_us([&] {
+    F_scalar.setZero();
+    s_scalar = detail::spring_damping_survey_scalar(m.edges(), m.rest_lengths(), k, c, X, V, 0, ne, L.data(),
+                                                    L_scalar.data(), F_scalar);
+  });
+  const bool have_avx2 = detail::avx2_kernels_available();
+  const double t_avx2 = have_avx2 ? best_us([&] {
+    F_avx2.setZero();
+    s_avx2 = detail::spring_damping_survey_avx2(m.edges(), m.rest_lengths(), k, c, X, V, 0, ne, L.data(),
+                                                L_avx2.data(), F_avx2);
+  })
+                                  : 0.0;
+  const bool same = !have_avx2 || (F_avx2 == F_scalar && L_avx2 == L_scalar &&
+                                   s_avx2.spring_energy == s_scalar.spring_energy &&
+                                   s_avx2.max_stretch == s_scalar.max_stretch &&
+                                   s_avx2.max_stretch_edge == s_scalar.max_stretch_edge &&
+                                   s_avx2.max_jump == s_scalar.max_jump && s_avx2.max_jump_edge == s_scalar.max_jump_edge);
   const double t_arith = best_us(arithmetic);
   const double t_scatter = best_us([&] {
     F_scatter.setZero();
@@ -121,9 +145,16 @@ int main(int argc, char** argv) {
   const double d_scatter = (F_scatter - F_fused).cwiseAbs().maxCoeff() / scale;
   const double d_two = (F_two - F_fused).cwiseAbs().maxCoeff() / scale;
   std::printf("edge pass on icosphere level %d (%d edges, %d vertices): ns per edge, minimum of 300 repetitions\n", level, ne, nv);
-  std::printf("  fused (the solver's kernel)   %6.2f\n", 1e3 * t_fused / ne);
+  std::printf("  fused (the solver's kernel)   %6.2f   (%s)\n", 1e3 * t_fused / ne,
+              detail::avx2_kernels_enabled() ? "AVX2" : "scalar");
+  std::printf("  fused, scalar kernel          %6.2f\n", 1e3 * t_scalar / ne);
+  if (have_avx2)
+    std::printf("  fused, AVX2 kernel            %6.2f   (forces, lengths, survey %s the scalar kernel's)\n",
+                1e3 * t_avx2 / ne, same ? "bit-identical to" : "DIFFERENT FROM");
+  else
+    std::printf("  fused, AVX2 kernel            (not on this CPU or build)\n");
   std::printf("  arithmetic, no scatter        %6.2f\n", 1e3 * t_arith / ne);
   std::printf("  scatter of precomputed forces %6.2f   (forces as fused to %.1e)\n", 1e3 * t_scatter / ne, d_scatter);
   std::printf("  two-phase: arithmetic, gather %6.2f   (forces as fused to %.1e)\n", 1e3 * t_two / ne, d_two);
-  return d_scatter < 1e-12 && d_two < 1e-12 ? 0 : 1;
+  return d_scatter < 1e-12 && d_two < 1e-12 && same ? 0 : 1;
 }

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "physics/spring_kernel.hpp"
 
@@ -139,38 +141,7 @@ double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vec
 }
 
 
-namespace {
-/// The survey of a run of edges, one edge at a time (shared by both edge passes).
-struct SurveyAccumulator {
-  const double* rest;
-  const double* k;
-  const double* before;  // lengths of the previous pass, or null
-  double energy = 0, best = 0, jump_best = 0;
-  Eigen::Index best_e = -1, jump_e = -1;
-
-  void add(Eigen::Index e, double L) {
-    energy += spring_energy_term(k[e], rest[e], L);
-    // L / L0 > best without a division per edge (L0 > 0); divide only at a new maximum
-    if (L > best * rest[e]) {
-      best = L / rest[e];
-      best_e = e;
-    }
-    if (before && std::abs(L - before[e]) > jump_best * rest[e]) {
-      jump_best = std::abs(L - before[e]) / rest[e];
-      jump_e = e;
-    }
-  }
-  EdgeSurvey result() const {
-    EdgeSurvey s;
-    s.spring_energy = energy;
-    s.max_stretch = best;
-    s.max_stretch_edge = static_cast<int>(best_e);
-    s.max_jump = jump_best;
-    s.max_jump_edge = static_cast<int>(jump_e);
-    return s;
-  }
-};
-}  // namespace
+using detail::SurveyAccumulator;
 
 void merge_survey(EdgeSurvey& into, const EdgeSurvey& later) {
   into.spring_energy += later.spring_energy;
@@ -184,9 +155,11 @@ void merge_survey(EdgeSurvey& into, const EdgeSurvey& later) {
   }
 }
 
-EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
-                                 double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
-                                 Eigen::Index end, const double* before, double* lengths, Vertices& out) {
+namespace detail {
+
+EdgeSurvey spring_damping_survey_scalar(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                        double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                        Eigen::Index end, const double* before, double* lengths, Vertices& out) {
   const int* ed = E.data();
   const double* x = X.data();
   const double* v = Vel.data();
@@ -195,24 +168,38 @@ EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, co
   double* f = out.data();
   SurveyAccumulator survey{r, kk, before};
   for (Eigen::Index e = begin; e < end; ++e) {
-    const int i = ed[2 * e], j = ed[2 * e + 1];
-    const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
-    const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double inv = 1.0 / L;
-    const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
-    // stretching rate (v_j − v_i)·ê; damping opposes it
-    const double rate = (v[3 * j] - v[3 * i]) * ux + (v[3 * j + 1] - v[3 * i + 1]) * uy + (v[3 * j + 2] - v[3 * i + 2]) * uz;
-    const double s = spring_tension(kk[e], r[e], L) + c * rate;
-    f[3 * i] += s * ux;
-    f[3 * i + 1] += s * uy;
-    f[3 * i + 2] += s * uz;
-    f[3 * j] -= s * ux;
-    f[3 * j + 1] -= s * uy;
-    f[3 * j + 2] -= s * uz;
+    const double L = spring_damping_edge(ed, x, v, r, kk, c, e, f);
     survey.add(e, L);
     lengths[e] = L;
   }
   return survey.result();
+}
+
+#if !BALLOON_AVX2_KERNELS
+bool avx2_kernels_available() { return false; }
+EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                      double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                      Eigen::Index end, const double* before, double* lengths, Vertices& out) {
+  return spring_damping_survey_scalar(E, rest, k, c, X, Vel, begin, end, before, lengths, out);
+}
+#endif
+
+bool avx2_kernels_enabled() {
+  static const bool enabled = [] {
+    const char* scalar = std::getenv("BALLOON_SCALAR_KERNELS");
+    return avx2_kernels_available() && !(scalar && *scalar && std::string(scalar) != "0");
+  }();
+  return enabled;
+}
+
+}  // namespace detail
+
+EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                 double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                 Eigen::Index end, const double* before, double* lengths, Vertices& out) {
+  return detail::avx2_kernels_enabled()
+             ? detail::spring_damping_survey_avx2(E, rest, k, c, X, Vel, begin, end, before, lengths, out)
+             : detail::spring_damping_survey_scalar(E, rest, k, c, X, Vel, begin, end, before, lengths, out);
 }
 
 EdgeSurvey survey_edges(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,

@@ -4,8 +4,10 @@
 /// velocities and outputs are #V by 3 (row i = vertex i). "Accumulate" kernels add into `out`.
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "balloon/geometry/tri_mesh.hpp"
+#include "physics/spring_kernel.hpp"
 
 namespace balloon {
 
@@ -72,10 +74,99 @@ void merge_survey(EdgeSurvey& into, const EdgeSurvey& later);
 /// separate threads into separate `out` buffers): accumulates spring plus edge-damping forces
 /// k (L − L0) ê + c ((v_j − v_i)·ê) ê on i and the opposite on j into `out` (#V by 3), writes
 /// L_e to lengths[e], and surveys the range, with jumps against before[e] when `before` is not
-/// null. Precondition: `lengths` (and `before`) hold #E doubles.
+/// null. Precondition: `lengths` (and `before`) hold #E doubles. Runs detail::
+/// spring_damping_survey_avx2 or _scalar (below; bit-identical results).
 EdgeSurvey spring_damping_survey(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                                  double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
                                  Eigen::Index end, const double* before, double* lengths, Vertices& out);
+
+// The AVX2 kernel (edge_kernel_avx2.cpp) is built where GCC or Clang target x86-64; it is compiled
+// for AVX2 function by function (target attributes), so the rest of the build stays baseline.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define BALLOON_AVX2_KERNELS 1
+#else
+#define BALLOON_AVX2_KERNELS 0
+#endif
+
+namespace detail {
+
+/// The survey of a run of edges, one edge at a time (every edge pass that surveys uses it, so the
+/// scalar and the SIMD kernels agree exactly): energy summed in edge order, the largest L / L0
+/// with the earlier edge on a tie, the largest |L − before| / L0 likewise.
+struct SurveyAccumulator {
+  const double* rest;
+  const double* k;
+  const double* before;  // lengths of the previous pass, or null
+  double energy = 0, best = 0, jump_best = 0;
+  Eigen::Index best_e = -1, jump_e = -1;
+
+  void add(Eigen::Index e, double L) {
+    energy += spring_energy_term(k[e], rest[e], L);
+    add_extremes(e, L);
+  }
+  /// The maxima only (the SIMD kernel sums the energy itself, in the same order).
+  void add_extremes(Eigen::Index e, double L) {
+    // L / L0 > best without a division per edge (L0 > 0); divide only at a new maximum
+    if (L > best * rest[e]) {
+      best = L / rest[e];
+      best_e = e;
+    }
+    if (before && std::abs(L - before[e]) > jump_best * rest[e]) {
+      jump_best = std::abs(L - before[e]) / rest[e];
+      jump_e = e;
+    }
+  }
+  EdgeSurvey result() const {
+    EdgeSurvey s;
+    s.spring_energy = energy;
+    s.max_stretch = best;
+    s.max_stretch_edge = static_cast<int>(best_e);
+    s.max_jump = jump_best;
+    s.max_jump_edge = static_cast<int>(jump_e);
+    return s;
+  }
+};
+
+/// One edge of spring_damping_survey, in scalar double: adds the spring and damping force to
+/// f (#V by 3, row-major) and returns L. The SIMD kernel does the same operations in the same
+/// order (no fused multiply-add), so its forces and lengths are bit-identical to these.
+inline double spring_damping_edge(const int* ed, const double* x, const double* v, const double* rest,
+                                  const double* k, double c, Eigen::Index e, double* f) {
+  const int i = ed[2 * e], j = ed[2 * e + 1];
+  const double dx = x[3 * j] - x[3 * i], dy = x[3 * j + 1] - x[3 * i + 1], dz = x[3 * j + 2] - x[3 * i + 2];
+  const double L = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double inv = 1.0 / L;
+  const double ux = dx * inv, uy = dy * inv, uz = dz * inv;
+  // stretching rate (v_j − v_i)·ê; damping opposes it
+  const double rate = (v[3 * j] - v[3 * i]) * ux + (v[3 * j + 1] - v[3 * i + 1]) * uy + (v[3 * j + 2] - v[3 * i + 2]) * uz;
+  const double s = spring_tension(k[e], rest[e], L) + c * rate;
+  f[3 * i] += s * ux;
+  f[3 * i + 1] += s * uy;
+  f[3 * i + 2] += s * uz;
+  f[3 * j] -= s * ux;
+  f[3 * j + 1] -= s * uy;
+  f[3 * j + 2] -= s * uz;
+  return L;
+}
+
+/// spring_damping_survey's two implementations. spring_damping_survey runs the AVX2 one when the
+/// CPU has AVX2 (checked once, at run time; the default build targets any x86-64) and the
+/// environment variable BALLOON_SCALAR_KERNELS is unset or 0, the scalar one otherwise. Both
+/// give bit-identical results (tested); they are here for that test and the timing tool.
+EdgeSurvey spring_damping_survey_scalar(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                        double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                        Eigen::Index end, const double* before, double* lengths, Vertices& out);
+/// Precondition: avx2_kernels_available().
+EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
+                                      double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
+                                      Eigen::Index end, const double* before, double* lengths, Vertices& out);
+/// Whether this build has the AVX2 kernel and this CPU runs it.
+bool avx2_kernels_available();
+/// Whether spring_damping_survey runs the AVX2 kernel (available, and BALLOON_SCALAR_KERNELS
+/// unset or 0; read once per process).
+bool avx2_kernels_enabled();
+
+}  // namespace detail
 
 /// Six times the volume enclosed by the faces [begin, end) relative to the point `ref` (a point
 /// near the mesh, such as its vertex centroid, keeps the digits), Σ (a − r) × (b − r) · (c − r),

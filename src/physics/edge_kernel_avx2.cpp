@@ -1,0 +1,136 @@
+// spring_damping_survey over 4 edges at a time with AVX2 (double precision), chosen at run time
+// by spring_damping_survey (forces.cpp) when the CPU has AVX2. The functions here carry
+// __attribute__((target("avx2"))); the file needs no -mavx2, so nothing else in it (or inlined
+// from headers elsewhere) is built for AVX2, and the default build still runs on any x86-64.
+//
+// Per group of 4 edges: 8 masked row loads of X (3 doubles each, no read past the last vertex),
+// x_j − x_i per edge, a 4×4 transpose to dx, dy, dz; the same for the velocities; the lengths,
+// 1/L, the tension, damping and force in 4 lanes; the forces transposed back to rows and added to
+// both vertices edge by edge in edge order (a vertex can appear twice in a group). The
+// operations are the scalar kernel's (spring_damping_edge), in the same order, and without fused
+// multiply-adds (not enabled here; the file is built with -ffp-contract=off as well), and IEEE
+// square root and division are correctly rounded in either unit, so forces and lengths are
+// bit-identical to the scalar kernel's. The survey is too: the energy terms are computed in lanes
+// and summed in edge order, and a group is handed to the scalar survey only when one of its edges
+// beats the running maximum (of stretch or jump), which the lanes test against the running
+// maximum as the scalar loop would.
+#include "physics/forces.hpp"
+
+#if BALLOON_AVX2_KERNELS
+
+#include <immintrin.h>
+
+namespace balloon::detail {
+
+bool avx2_kernels_available() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+
+namespace {
+
+#define BALLOON_AVX2 __attribute__((target("avx2")))
+
+/// x, y, z of the rows r0..r3 (each [x, y, z, 0]) as three vectors of 4 lanes.
+BALLOON_AVX2 inline void transpose3(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d& X, __m256d& Y,
+                                     __m256d& Z) {
+  const __m256d lo01 = _mm256_unpacklo_pd(r0, r1);  // r0x r1x r0z r1z
+  const __m256d hi01 = _mm256_unpackhi_pd(r0, r1);  // r0y r1y r0w r1w
+  const __m256d lo23 = _mm256_unpacklo_pd(r2, r3);
+  const __m256d hi23 = _mm256_unpackhi_pd(r2, r3);
+  X = _mm256_permute2f128_pd(lo01, lo23, 0x20);
+  Y = _mm256_permute2f128_pd(hi01, hi23, 0x20);
+  Z = _mm256_permute2f128_pd(lo01, lo23, 0x31);
+}
+
+/// f[row] += (xy, z) and f[other] -= (xy, z).
+BALLOON_AVX2 inline void scatter(double* f, int i, int j, __m128d xy, __m128d z) {
+  double* pi = f + 3 * i;
+  _mm_storeu_pd(pi, _mm_add_pd(_mm_loadu_pd(pi), xy));
+  _mm_store_sd(pi + 2, _mm_add_sd(_mm_load_sd(pi + 2), z));
+  double* pj = f + 3 * j;
+  _mm_storeu_pd(pj, _mm_sub_pd(_mm_loadu_pd(pj), xy));
+  _mm_store_sd(pj + 2, _mm_sub_sd(_mm_load_sd(pj + 2), z));
+}
+
+}  // namespace
+
+BALLOON_AVX2 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::VectorXd& rest,
+                                                   const Eigen::VectorXd& k, double c, const Vertices& X,
+                                                   const Vertices& Vel, Eigen::Index begin, Eigen::Index end,
+                                                   const double* before, double* lengths, Vertices& out) {
+  const int* __restrict ed = E.data();
+  const double* __restrict x = X.data();
+  const double* __restrict v = Vel.data();
+  const double* __restrict r = rest.data();
+  const double* __restrict kk = k.data();
+  double* __restrict f = out.data();
+  SurveyAccumulator survey{r, kk, before};
+  const __m256i row = _mm256_set_epi64x(0, -1, -1, -1);  // x, y, z of a row; never the next row's x
+  const __m256d one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5), cc = _mm256_set1_pd(c);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  Eigen::Index e = begin;
+  for (; e + 4 <= end; e += 4) {
+    const int* p = ed + 2 * e;
+    const int i0 = p[0], j0 = p[1], i1 = p[2], j1 = p[3], i2 = p[4], j2 = p[5], i3 = p[6], j3 = p[7];
+    __m256d dx, dy, dz, wx, wy, wz;
+    transpose3(_mm256_sub_pd(_mm256_maskload_pd(x + 3 * j0, row), _mm256_maskload_pd(x + 3 * i0, row)),
+               _mm256_sub_pd(_mm256_maskload_pd(x + 3 * j1, row), _mm256_maskload_pd(x + 3 * i1, row)),
+               _mm256_sub_pd(_mm256_maskload_pd(x + 3 * j2, row), _mm256_maskload_pd(x + 3 * i2, row)),
+               _mm256_sub_pd(_mm256_maskload_pd(x + 3 * j3, row), _mm256_maskload_pd(x + 3 * i3, row)), dx, dy,
+               dz);
+    transpose3(_mm256_sub_pd(_mm256_maskload_pd(v + 3 * j0, row), _mm256_maskload_pd(v + 3 * i0, row)),
+               _mm256_sub_pd(_mm256_maskload_pd(v + 3 * j1, row), _mm256_maskload_pd(v + 3 * i1, row)),
+               _mm256_sub_pd(_mm256_maskload_pd(v + 3 * j2, row), _mm256_maskload_pd(v + 3 * i2, row)),
+               _mm256_sub_pd(_mm256_maskload_pd(v + 3 * j3, row), _mm256_maskload_pd(v + 3 * i3, row)), wx, wy,
+               wz);
+    // the scalar kernel's operations, in its order (spring_damping_edge)
+    const __m256d L = _mm256_sqrt_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
+    const __m256d inv = _mm256_div_pd(one, L);
+    const __m256d ux = _mm256_mul_pd(dx, inv), uy = _mm256_mul_pd(dy, inv), uz = _mm256_mul_pd(dz, inv);
+    const __m256d rate =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(wx, ux), _mm256_mul_pd(wy, uy)), _mm256_mul_pd(wz, uz));
+    const __m256d L0 = _mm256_loadu_pd(r + e), ke = _mm256_loadu_pd(kk + e);
+    const __m256d stretch = _mm256_sub_pd(L, L0);
+    const __m256d s = _mm256_add_pd(_mm256_mul_pd(ke, stretch), _mm256_mul_pd(cc, rate));
+    const __m256d fx = _mm256_mul_pd(s, ux), fy = _mm256_mul_pd(s, uy), fz = _mm256_mul_pd(s, uz);
+    // rows of the forces: t0 = fx0 fy0 fx2 fy2, t1 = fx1 fy1 fx3 fy3
+    const __m256d t0 = _mm256_unpacklo_pd(fx, fy), t1 = _mm256_unpackhi_pd(fx, fy);
+    const __m128d zlo = _mm256_castpd256_pd128(fz), zhi = _mm256_extractf128_pd(fz, 1);
+    scatter(f, i0, j0, _mm256_castpd256_pd128(t0), zlo);
+    scatter(f, i1, j1, _mm256_castpd256_pd128(t1), _mm_unpackhi_pd(zlo, zlo));
+    scatter(f, i2, j2, _mm256_extractf128_pd(t0, 1), zhi);
+    scatter(f, i3, j3, _mm256_extractf128_pd(t1, 1), _mm_unpackhi_pd(zhi, zhi));
+    // the survey: ½ k (L − L0)² summed in edge order, as spring_energy_term and the scalar loop
+    alignas(32) double term[4];
+    _mm256_store_pd(term, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(half, ke), stretch), stretch));
+    survey.energy += term[0];
+    survey.energy += term[1];
+    survey.energy += term[2];
+    survey.energy += term[3];
+    // a new maximum in the group (L > best L0, or |L − before| > jump L0, against the maxima so
+    // far, which no edge of the group can have raised unless one of them passes this test)
+    __m256d beats = _mm256_cmp_pd(L, _mm256_mul_pd(_mm256_set1_pd(survey.best), L0), _CMP_GT_OQ);
+    if (before) {
+      const __m256d jump = _mm256_andnot_pd(sign, _mm256_sub_pd(L, _mm256_loadu_pd(before + e)));
+      beats = _mm256_or_pd(beats, _mm256_cmp_pd(jump, _mm256_mul_pd(_mm256_set1_pd(survey.jump_best), L0), _CMP_GT_OQ));
+    }
+    if (_mm256_movemask_pd(beats)) {
+      alignas(32) double len[4];
+      _mm256_store_pd(len, L);
+      for (int q = 0; q < 4; ++q) survey.add_extremes(e + q, len[q]);
+    }
+    _mm256_storeu_pd(lengths + e, L);
+  }
+  for (; e < end; ++e) {
+    const double L = spring_damping_edge(ed, x, v, r, kk, c, e, f);
+    survey.add(e, L);
+    lengths[e] = L;
+  }
+  return survey.result();
+}
+
+}  // namespace balloon::detail
+
+#endif  // BALLOON_AVX2_KERNELS
