@@ -14,6 +14,8 @@
 //   scatter        only the scatter-adds of precomputed edge forces to both vertices
 //   two-phase      arithmetic into per-edge forces, then each vertex gathers its edges' forces
 //                  (an incidence list: no scatter, no read-modify-write)
+//   face pass      volume_gradient_range over all faces (the explicit step's other pass over
+//                  the mesh), ns per edge and per face
 // Each alternative is checked against the fused kernel's forces.
 
 #include <algorithm>
@@ -141,6 +143,12 @@ int main(int argc, char** argv) {
     arithmetic();
     gather();
   });
+  Vertices GV = Vertices::Zero(nv, 3);
+  const Eigen::Vector3d ref = X.colwise().mean().transpose();
+  const double t_face = best_us([&] {
+    GV.setZero();
+    volume_gradient_range(m.F(), X, ref, 0, m.num_faces(), GV);
+  });
   const double scale = F_fused.cwiseAbs().maxCoeff();
   const double d_scatter = (F_scatter - F_fused).cwiseAbs().maxCoeff() / scale;
   const double d_two = (F_two - F_fused).cwiseAbs().maxCoeff() / scale;
@@ -156,5 +164,7 @@ int main(int argc, char** argv) {
   std::printf("  arithmetic, no scatter        %6.2f\n", 1e3 * t_arith / ne);
   std::printf("  scatter of precomputed forces %6.2f   (forces as fused to %.1e)\n", 1e3 * t_scatter / ne, d_scatter);
   std::printf("  two-phase: arithmetic, gather %6.2f   (forces as fused to %.1e)\n", 1e3 * t_two / ne, d_two);
+  std::printf("  face pass (volume gradient)   %6.2f   (%.2f ns per face, %d faces)\n", 1e3 * t_face / ne,
+              1e3 * t_face / m.num_faces(), m.num_faces());
   return d_scatter < 1e-12 && d_two < 1e-12 && same ? 0 : 1;
 }

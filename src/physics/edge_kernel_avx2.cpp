@@ -14,6 +14,7 @@
 // and summed in edge order, and a group is handed to the scalar survey only when one of its edges
 // beats the running maximum (of stretch or jump), which the lanes test against the running
 // maximum as the scalar loop would.
+
 #include "physics/forces.hpp"
 
 #if BALLOON_AVX2_KERNELS
@@ -43,15 +44,63 @@ BALLOON_AVX2 inline void transpose3(__m256d r0, __m256d r1, __m256d r2, __m256d 
   Z = _mm256_permute2f128_pd(lo01, lo23, 0x31);
 }
 
-/// f[row] += (xy, z) and f[other] -= (xy, z).
-BALLOON_AVX2 inline void scatter(double* f, int i, int j, __m128d xy, __m128d z) {
-  double* pi = f + 3 * i;
-  _mm_storeu_pd(pi, _mm_add_pd(_mm_loadu_pd(pi), xy));
-  _mm_store_sd(pi + 2, _mm_add_sd(_mm_load_sd(pi + 2), z));
-  double* pj = f + 3 * j;
-  _mm_storeu_pd(pj, _mm_sub_pd(_mm_loadu_pd(pj), xy));
-  _mm_store_sd(pj + 2, _mm_sub_sd(_mm_load_sd(pj + 2), z));
+/// A row as 4 doubles (x, y, z and the next row's x) or, where that would read past the array, 3.
+struct WholeRow {
+  BALLOON_AVX2 __m256d operator()(const double* q) const { return _mm256_loadu_pd(q); }
+};
+struct MaskedRow {
+  __m256i mask;
+  BALLOON_AVX2 __m256d operator()(const double* q) const { return _mm256_maskload_pd(q, mask); }
+};
+
+/// x_j − x_i and v_j − v_i of 4 edges as dx, dy, dz and wx, wy, wz (4 lanes each), rows read
+/// by `load` (its 4th lane is never used).
+template <class Load>
+BALLOON_AVX2 inline void gather(const double* x, const double* v, int i0, int j0, int i1, int j1, int i2, int j2,
+                                int i3, int j3, Load load, __m256d& dx, __m256d& dy, __m256d& dz, __m256d& wx,
+                                __m256d& wy, __m256d& wz) {
+  transpose3(_mm256_sub_pd(load(x + 3 * j0), load(x + 3 * i0)), _mm256_sub_pd(load(x + 3 * j1), load(x + 3 * i1)),
+             _mm256_sub_pd(load(x + 3 * j2), load(x + 3 * i2)), _mm256_sub_pd(load(x + 3 * j3), load(x + 3 * i3)),
+             dx, dy, dz);
+  transpose3(_mm256_sub_pd(load(v + 3 * j0), load(v + 3 * i0)), _mm256_sub_pd(load(v + 3 * j1), load(v + 3 * i1)),
+             _mm256_sub_pd(load(v + 3 * j2), load(v + 3 * i2)), _mm256_sub_pd(load(v + 3 * j3), load(v + 3 * i3)),
+             wx, wy, wz);
 }
+
+/// The force rows of a range, with the last first vertex's row held in registers: edges sorted
+/// by their first vertex (as TriMesh lists them) add to it several times running, which through
+/// memory would be a chain of store-to-load forwards. Every access to the held vertex goes to
+/// the registers (also as a second vertex), so the adds happen in the scalar kernel's order.
+struct HeldRow {
+  double* f;
+  int held = -1;
+  __m128d xy = _mm_setzero_pd(), z = _mm_setzero_pd();
+
+  BALLOON_AVX2 void flush() {
+    if (held >= 0) {
+      _mm_storeu_pd(f + 3 * held, xy);
+      _mm_store_sd(f + 3 * held + 2, z);
+    }
+  }
+  BALLOON_AVX2 void add(int i, int j, __m128d fxy, __m128d fz) {
+    if (i != held) {
+      flush();
+      held = i;
+      xy = _mm_loadu_pd(f + 3 * i);
+      z = _mm_load_sd(f + 3 * i + 2);
+    }
+    xy = _mm_add_pd(xy, fxy);
+    z = _mm_add_sd(z, fz);
+    if (j == held) {
+      xy = _mm_sub_pd(xy, fxy);
+      z = _mm_sub_sd(z, fz);
+    } else {
+      double* pj = f + 3 * j;
+      _mm_storeu_pd(pj, _mm_sub_pd(_mm_loadu_pd(pj), fxy));
+      _mm_store_sd(pj + 2, _mm_sub_sd(_mm_load_sd(pj + 2), fz));
+    }
+  }
+};
 
 }  // namespace
 
@@ -66,6 +115,10 @@ BALLOON_AVX2 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::
   const double* __restrict kk = k.data();
   double* __restrict f = out.data();
   SurveyAccumulator survey{r, kk, before};
+  HeldRow held{f};
+  // a row is loaded as 4 doubles, x y z of vertex i and x of i + 1 (unused), except in a group
+  // with the last vertex, where a masked load keeps within the array
+  const __m256i last = _mm256_set1_epi32(static_cast<int>(X.rows()) - 2);
   const __m256i row = _mm256_set_epi64x(0, -1, -1, -1);  // x, y, z of a row; never the next row's x
   const __m256d one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5), cc = _mm256_set1_pd(c);
   const __m256d sign = _mm256_set1_pd(-0.0);
@@ -74,16 +127,15 @@ BALLOON_AVX2 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::
     const int* p = ed + 2 * e;
     const int i0 = p[0], j0 = p[1], i1 = p[2], j1 = p[3], i2 = p[4], j2 = p[5], i3 = p[6], j3 = p[7];
     __m256d dx, dy, dz, wx, wy, wz;
-    transpose3(_mm256_sub_pd(_mm256_maskload_pd(x + 3 * j0, row), _mm256_maskload_pd(x + 3 * i0, row)),
-               _mm256_sub_pd(_mm256_maskload_pd(x + 3 * j1, row), _mm256_maskload_pd(x + 3 * i1, row)),
-               _mm256_sub_pd(_mm256_maskload_pd(x + 3 * j2, row), _mm256_maskload_pd(x + 3 * i2, row)),
-               _mm256_sub_pd(_mm256_maskload_pd(x + 3 * j3, row), _mm256_maskload_pd(x + 3 * i3, row)), dx, dy,
-               dz);
-    transpose3(_mm256_sub_pd(_mm256_maskload_pd(v + 3 * j0, row), _mm256_maskload_pd(v + 3 * i0, row)),
-               _mm256_sub_pd(_mm256_maskload_pd(v + 3 * j1, row), _mm256_maskload_pd(v + 3 * i1, row)),
-               _mm256_sub_pd(_mm256_maskload_pd(v + 3 * j2, row), _mm256_maskload_pd(v + 3 * i2, row)),
-               _mm256_sub_pd(_mm256_maskload_pd(v + 3 * j3, row), _mm256_maskload_pd(v + 3 * i3, row)), wx, wy,
-               wz);
+    const bool has_last = _mm256_movemask_epi8(
+        _mm256_cmpgt_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)), last));
+    if (__builtin_expect(!has_last, 1)) {
+      gather(x, v, i0, j0, i1, j1, i2, j2, i3, j3, WholeRow{}, dx,
+             dy, dz, wx, wy, wz);
+    } else {
+      gather(x, v, i0, j0, i1, j1, i2, j2, i3, j3, MaskedRow{row},
+             dx, dy, dz, wx, wy, wz);
+    }
     // the scalar kernel's operations, in its order (spring_damping_edge)
     const __m256d L = _mm256_sqrt_pd(
         _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
@@ -98,10 +150,10 @@ BALLOON_AVX2 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::
     // rows of the forces: t0 = fx0 fy0 fx2 fy2, t1 = fx1 fy1 fx3 fy3
     const __m256d t0 = _mm256_unpacklo_pd(fx, fy), t1 = _mm256_unpackhi_pd(fx, fy);
     const __m128d zlo = _mm256_castpd256_pd128(fz), zhi = _mm256_extractf128_pd(fz, 1);
-    scatter(f, i0, j0, _mm256_castpd256_pd128(t0), zlo);
-    scatter(f, i1, j1, _mm256_castpd256_pd128(t1), _mm_unpackhi_pd(zlo, zlo));
-    scatter(f, i2, j2, _mm256_extractf128_pd(t0, 1), zhi);
-    scatter(f, i3, j3, _mm256_extractf128_pd(t1, 1), _mm_unpackhi_pd(zhi, zhi));
+    held.add(i0, j0, _mm256_castpd256_pd128(t0), zlo);
+    held.add(i1, j1, _mm256_castpd256_pd128(t1), _mm_unpackhi_pd(zlo, zlo));
+    held.add(i2, j2, _mm256_extractf128_pd(t0, 1), zhi);
+    held.add(i3, j3, _mm256_extractf128_pd(t1, 1), _mm_unpackhi_pd(zhi, zhi));
     // the survey: ½ k (L − L0)² summed in edge order, as spring_energy_term and the scalar loop
     alignas(32) double term[4];
     _mm256_store_pd(term, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(half, ke), stretch), stretch));
@@ -123,6 +175,7 @@ BALLOON_AVX2 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::
     }
     _mm256_storeu_pd(lengths + e, L);
   }
+  held.flush();
   for (; e < end; ++e) {
     const double L = spring_damping_edge(ed, x, v, r, kk, c, e, f);
     survey.add(e, L);
