@@ -15,7 +15,8 @@
 //   two-phase      arithmetic into per-edge forces, then each vertex gathers its edges' forces
 //                  (an incidence list: no scatter, no read-modify-write)
 //   face pass      volume_gradient_range over all faces (the explicit step's other pass over
-//                  the mesh), ns per edge and per face
+//                  the mesh), ns per edge and per face: as dispatched, then scalar and AVX2 (bit-
+//                  identical volume and gradient)
 // Each alternative is checked against the fused kernel's forces.
 
 #include <algorithm>
@@ -149,6 +150,18 @@ int main(int argc, char** argv) {
     GV.setZero();
     volume_gradient_range(m.F(), X, ref, 0, m.num_faces(), GV);
   });
+  Vertices GV_scalar = GV, GV_avx2 = GV;
+  double six_scalar = 0, six_avx2 = 0;
+  const double t_face_scalar = best_us([&] {
+    GV_scalar.setZero();
+    six_scalar = detail::volume_gradient_range_scalar(m.F(), X, ref, 0, m.num_faces(), GV_scalar);
+  });
+  const double t_face_avx2 = have_avx2 ? best_us([&] {
+    GV_avx2.setZero();
+    six_avx2 = detail::volume_gradient_range_avx2(m.F(), X, ref, 0, m.num_faces(), GV_avx2);
+  })
+                                       : 0.0;
+  const bool same_face = !have_avx2 || (GV_avx2 == GV_scalar && six_avx2 == six_scalar);
   const double scale = F_fused.cwiseAbs().maxCoeff();
   const double d_scatter = (F_scatter - F_fused).cwiseAbs().maxCoeff() / scale;
   const double d_two = (F_two - F_fused).cwiseAbs().maxCoeff() / scale;
@@ -164,7 +177,13 @@ int main(int argc, char** argv) {
   std::printf("  arithmetic, no scatter        %6.2f\n", 1e3 * t_arith / ne);
   std::printf("  scatter of precomputed forces %6.2f   (forces as fused to %.1e)\n", 1e3 * t_scatter / ne, d_scatter);
   std::printf("  two-phase: arithmetic, gather %6.2f   (forces as fused to %.1e)\n", 1e3 * t_two / ne, d_two);
-  std::printf("  face pass (volume gradient)   %6.2f   (%.2f ns per face, %d faces)\n", 1e3 * t_face / ne,
-              1e3 * t_face / m.num_faces(), m.num_faces());
-  return d_scatter < 1e-12 && d_two < 1e-12 && same ? 0 : 1;
+  const double nf = m.num_faces();
+  std::printf("  face pass (volume gradient)   %6.2f   (%.2f ns per face, %d faces; %s)\n", 1e3 * t_face / ne,
+              1e3 * t_face / nf, m.num_faces(), detail::avx2_kernels_enabled() ? "AVX2" : "scalar");
+  std::printf("  face pass, scalar             %6.2f   (%.2f ns per face)\n", 1e3 * t_face_scalar / ne,
+              1e3 * t_face_scalar / nf);
+  if (have_avx2)
+    std::printf("  face pass, AVX2               %6.2f   (%.2f ns per face; volume, gradient %s the scalar pass's)\n",
+                1e3 * t_face_avx2 / ne, 1e3 * t_face_avx2 / nf, same_face ? "bit-identical to" : "DIFFERENT FROM");
+  return d_scatter < 1e-12 && d_two < 1e-12 && same && same_face ? 0 : 1;
 }

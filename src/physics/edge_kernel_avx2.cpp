@@ -1,19 +1,26 @@
-// spring_damping_survey over 4 edges at a time with AVX2 (double precision), chosen at run time
-// by spring_damping_survey (forces.cpp) when the CPU has AVX2. The functions here carry
-// __attribute__((target("avx2"))); the file needs no -mavx2, so nothing else in it (or inlined
-// from headers elsewhere) is built for AVX2, and the default build still runs on any x86-64.
+// The explicit step's two passes over the mesh, 4 edges or 4 faces at a time with AVX2 (double
+// precision): spring_damping_survey_avx2 and volume_gradient_range_avx2, chosen at run time by
+// spring_damping_survey and volume_gradient_range (forces.cpp) when the CPU has AVX2. The
+// functions here carry __attribute__((target("avx2"))); the file needs no -mavx2, so nothing
+// else in it (or inlined from headers elsewhere) is built for AVX2, and the default build still
+// runs on any x86-64.
 //
-// Per group of 4 edges: 8 masked row loads of X (3 doubles each, no read past the last vertex),
-// x_j − x_i per edge, a 4×4 transpose to dx, dy, dz; the same for the velocities; the lengths,
-// 1/L, the tension, damping and force in 4 lanes; the forces transposed back to rows and added to
-// both vertices edge by edge in edge order (a vertex can appear twice in a group). The
-// operations are the scalar kernel's (spring_damping_edge), in the same order, and without fused
-// multiply-adds (not enabled here; the file is built with -ffp-contract=off as well), and IEEE
-// square root and division are correctly rounded in either unit, so forces and lengths are
-// bit-identical to the scalar kernel's. The survey is too: the energy terms are computed in lanes
-// and summed in edge order, and a group is handed to the scalar survey only when one of its edges
-// beats the running maximum (of stretch or jump), which the lanes test against the running
-// maximum as the scalar loop would.
+// Edges, per group of 4: 16 row loads (x_i, x_j, v_i, v_j; 4 doubles each, the 4th the next
+// row's x and unused, or masked to 3 in a group with the last vertex, so no read past the
+// array), x_j − x_i per edge, a 4×4 transpose to dx, dy, dz; the same for the velocities; the
+// lengths, 1/L, tension, damping and force in 4 lanes; the forces transposed back to rows and
+// added to both vertices edge by edge, in edge order (a vertex can appear twice in a group).
+// Faces likewise: 12 row loads, three transposes, the cross products in lanes, 12 row adds.
+//
+// The operations are the scalar kernels' (spring_damping_edge, volume_gradient_range_scalar), in
+// the same order and without fused multiply-adds (FMA is not enabled for these functions, and the
+// file is built with -ffp-contract=off as well); IEEE square root and division are correctly
+// rounded in either unit. So forces, lengths, volume and gradient are bit-identical to the scalar
+// kernels' (tested), and a run is the same with or without AVX2. The sums are too: the energy
+// and volume terms are computed in lanes and added in edge (face) order, and a group of edges is
+// handed to the scalar survey only when one of its edges beats the running maximum of stretch or
+// jump, which the lanes test against that maximum exactly as the scalar loop would; otherwise
+// the scalar loop would change nothing in the group either.
 
 #include "physics/forces.hpp"
 
@@ -69,8 +76,10 @@ BALLOON_AVX2 inline void gather(const double* x, const double* v, int i0, int j0
 
 /// The force rows of a range, with the last first vertex's row held in registers: edges sorted
 /// by their first vertex (as TriMesh lists them) add to it several times running, which through
-/// memory would be a chain of store-to-load forwards. Every access to the held vertex goes to
-/// the registers (also as a second vertex), so the adds happen in the scalar kernel's order.
+/// memory would be a chain of store-to-load forwards. The held row is written back before any
+/// other edge's first vertex is loaded, and a second vertex is never the held one (but for a
+/// degenerate edge i = j, handled in the registers), so every row gets the scalar kernel's adds
+/// in its order.
 struct HeldRow {
   double* f;
   int held = -1;
@@ -182,6 +191,70 @@ BALLOON_AVX2 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::
     lengths[e] = L;
   }
   return survey.result();
+}
+
+BALLOON_AVX2 double volume_gradient_range_avx2(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
+                                               Eigen::Index begin, Eigen::Index end, Vertices& GV) {
+  const double* __restrict x = X.data();
+  const int* __restrict fc = F.data();
+  double* __restrict g = GV.data();
+  // ref as a row [rx, ry, rz, 0], taken from each vertex row before the transpose: the scalar
+  // kernel's x − r, element by element
+  const __m256d r = _mm256_set_pd(0.0, ref.z(), ref.y(), ref.x());
+  const __m256d sixth = _mm256_set1_pd(1.0 / 6.0);
+  const __m256i row = _mm256_set_epi64x(0, -1, -1, -1);
+  const __m256i last = _mm256_set1_epi32(static_cast<int>(X.rows()) - 2);
+  double six = 0;
+  Eigen::Index t = begin;
+  for (; t + 4 <= end; t += 4) {
+    const int* p = fc + 3 * t;  // a0 b0 c0 a1 b1 c1 a2 b2 c2 a3 b3 c3
+    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+    const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 8));
+    const bool has_last = _mm256_movemask_epi8(_mm256_cmpgt_epi32(lo, last)) |
+                          _mm_movemask_epi8(_mm_cmpgt_epi32(hi, _mm256_castsi256_si128(last)));
+    __m256d ax, ay, az, bx, by, bz, cx, cy, cz;
+    auto corners = [&](auto load) BALLOON_AVX2 {
+      transpose3(_mm256_sub_pd(load(x + 3 * p[0]), r), _mm256_sub_pd(load(x + 3 * p[3]), r),
+                 _mm256_sub_pd(load(x + 3 * p[6]), r), _mm256_sub_pd(load(x + 3 * p[9]), r), ax, ay, az);
+      transpose3(_mm256_sub_pd(load(x + 3 * p[1]), r), _mm256_sub_pd(load(x + 3 * p[4]), r),
+                 _mm256_sub_pd(load(x + 3 * p[7]), r), _mm256_sub_pd(load(x + 3 * p[10]), r), bx, by, bz);
+      transpose3(_mm256_sub_pd(load(x + 3 * p[2]), r), _mm256_sub_pd(load(x + 3 * p[5]), r),
+                 _mm256_sub_pd(load(x + 3 * p[8]), r), _mm256_sub_pd(load(x + 3 * p[11]), r), cx, cy, cz);
+    };
+    if (__builtin_expect(!has_last, 1))
+      corners(WholeRow{});
+    else
+      corners(MaskedRow{row});
+    // 6 V_tet = (a × b) · c, and (1/6)(b − a) × (c − a): the scalar kernel's operations in its order
+    const __m256d term = _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(ay, bz), _mm256_mul_pd(az, by)), cx),
+                      _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(az, bx), _mm256_mul_pd(ax, bz)), cy)),
+        _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(ax, by), _mm256_mul_pd(ay, bx)), cz));
+    const __m256d ux = _mm256_sub_pd(bx, ax), uy = _mm256_sub_pd(by, ay), uz = _mm256_sub_pd(bz, az);
+    const __m256d vx = _mm256_sub_pd(cx, ax), vy = _mm256_sub_pd(cy, ay), vz = _mm256_sub_pd(cz, az);
+    const __m256d nx = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(uy, vz), _mm256_mul_pd(uz, vy)), sixth);
+    const __m256d ny = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(uz, vx), _mm256_mul_pd(ux, vz)), sixth);
+    const __m256d nz = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(ux, vy), _mm256_mul_pd(uy, vx)), sixth);
+    alignas(32) double terms[4];
+    _mm256_store_pd(terms, term);
+    six += terms[0];
+    six += terms[1];
+    six += terms[2];
+    six += terms[3];
+    const __m256d t0 = _mm256_unpacklo_pd(nx, ny), t1 = _mm256_unpackhi_pd(nx, ny);
+    const __m128d zlo = _mm256_castpd256_pd128(nz), zhi = _mm256_extractf128_pd(nz, 1);
+    const __m128d xy[4] = {_mm256_castpd256_pd128(t0), _mm256_castpd256_pd128(t1), _mm256_extractf128_pd(t0, 1),
+                           _mm256_extractf128_pd(t1, 1)};
+    const __m128d z[4] = {zlo, _mm_unpackhi_pd(zlo, zlo), zhi, _mm_unpackhi_pd(zhi, zhi)};
+    for (int q = 0; q < 4; ++q)
+      for (int corner = 0; corner < 3; ++corner) {
+        double* o = g + 3 * p[3 * q + corner];
+        _mm_storeu_pd(o, _mm_add_pd(_mm_loadu_pd(o), xy[q]));
+        _mm_store_sd(o + 2, _mm_add_sd(_mm_load_sd(o + 2), z[q]));
+      }
+  }
+  if (t < end) six += volume_gradient_range_scalar(F, X, ref, t, end, GV);
+  return six;
 }
 
 }  // namespace balloon::detail

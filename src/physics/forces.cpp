@@ -117,6 +117,12 @@ void volume_hessian_edge_vectors(const TriMesh& mesh, const Vertices& X, double 
 
 double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
                              Eigen::Index begin, Eigen::Index end, Vertices& GV) {
+  return detail::avx2_kernels_enabled() ? detail::volume_gradient_range_avx2(F, X, ref, begin, end, GV)
+                                        : detail::volume_gradient_range_scalar(F, X, ref, begin, end, GV);
+}
+
+double detail::volume_gradient_range_scalar(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
+                                            Eigen::Index begin, Eigen::Index end, Vertices& GV) {
   const double* x = X.data();
   const double rx = ref.x(), ry = ref.y(), rz = ref.z();
   const int* f = F.data();
@@ -177,6 +183,10 @@ EdgeSurvey spring_damping_survey_scalar(const Edges& E, const Eigen::VectorXd& r
 
 #if !BALLOON_AVX2_KERNELS
 bool avx2_kernels_available() { return false; }
+double volume_gradient_range_avx2(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref, Eigen::Index begin,
+                                  Eigen::Index end, Vertices& GV) {
+  return volume_gradient_range_scalar(F, X, ref, begin, end, GV);
+}
 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                                       double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
                                       Eigen::Index end, const double* before, double* lengths, Vertices& out) {

@@ -160,6 +160,11 @@ EdgeSurvey spring_damping_survey_scalar(const Edges& E, const Eigen::VectorXd& r
 EdgeSurvey spring_damping_survey_avx2(const Edges& E, const Eigen::VectorXd& rest, const Eigen::VectorXd& k,
                                       double c, const Vertices& X, const Vertices& Vel, Eigen::Index begin,
                                       Eigen::Index end, const double* before, double* lengths, Vertices& out);
+/// volume_gradient_range's two implementations, chosen the same way (bit-identical results).
+double volume_gradient_range_scalar(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
+                                    Eigen::Index begin, Eigen::Index end, Vertices& GV);
+double volume_gradient_range_avx2(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
+                                  Eigen::Index begin, Eigen::Index end, Vertices& GV);
 /// Whether this build has the AVX2 kernel and this CPU runs it.
 bool avx2_kernels_available();
 /// Whether spring_damping_survey runs the AVX2 kernel (available, and BALLOON_SCALAR_KERNELS
@@ -170,7 +175,8 @@ bool avx2_kernels_enabled();
 
 /// Six times the volume enclosed by the faces [begin, end) relative to the point `ref` (a point
 /// near the mesh, such as its vertex centroid, keeps the digits), Σ (a − r) × (b − r) · (c − r),
-/// and their volume gradient (1/6)(b − a) × (c − a) accumulated into GV (#V by 3).
+/// and their volume gradient (1/6)(b − a) × (c − a) accumulated into GV (#V by 3). Runs detail::
+/// volume_gradient_range_avx2 or _scalar, as spring_damping_survey does (bit-identical results).
 double volume_gradient_range(const Faces& F, const Vertices& X, const Eigen::Vector3d& ref,
                              Eigen::Index begin, Eigen::Index end, Vertices& GV);
 
