@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <cstdlib>
+#include <string>
 
 #include "physics/forces.hpp"
 #include "physics/simulation_internal.hpp"
@@ -25,6 +27,15 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
   if (env_ != &env || (gas_ == nullptr) != (gas == nullptr) || Xl_.rows() != x_n.rows() ||
       lateral_.size() != env.rest.edges().rows())
     Xl_.resize(0, 3);
+  if (counted_env_ != &env || amg_diag_pos_.size() != static_cast<size_t>(3 * x_n.rows())) {
+    // a new mesh: the automatic choice is made afresh, the multigrid's pattern built again
+    counted_env_ = &env;
+    linearizations_ = preconditioner_calls_ = 0;
+    amg_active_ = amg_built_ = false;
+    amg_edge_pos_.clear();
+    amg_diag_pos_.clear();
+  }
+  if (amg_built_ && amg_h_ != h) amg_built_ = false;  // new masses over h²: new aggregates
   env_ = &env;
   threads_ = threads;
   gas_ = gas;
@@ -202,6 +213,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // The drag's rank-three term depends on the mean velocity, which a common translation
   // changes: it is linearised afresh every time (one pass over the vertices).
   if (kd_ > 0) u_lin_ = drag_velocity(X);
+  choose_preconditioner();
   // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
   // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
   // apart from a common translation (which changes none of it: it all depends on differences
@@ -219,7 +231,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
     bool close = true;
     for (Eigen::Index q = 0; q < 3 * n && close; ++q)
       close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
-    if (close) return;
+    if (close && (!amg_active_ || amg_.ready())) return;
   }
   min_rest_ = rest.minCoeff();
   Xl_ = X;
@@ -227,6 +239,8 @@ void ImplicitObjective::linearize(const Vertices& X) {
   lateral_.resize(m);
   along_.resize(m);
   blocks_.setZero(n, 9);
+  const bool assemble = amg_active_;
+  if (assemble) edge_blocks_.resize(m, 9);
   const int* ed = E.data();
   const double* x = X.data();
   const double* kk = env_->stiffness.data();
@@ -255,6 +269,8 @@ void ImplicitObjective::linearize(const Vertices& X) {
       blk[9 * i + q] += B[q];
       blk[9 * j + q] += B[q];
     }
+    if (assemble)
+      for (int q = 0; q < 9; ++q) edge_blocks_(e, q) = B[q];
   }
   if (env_->membrane) {
     // each triangle's projected block (computed in parallel), and its corners' diagonal blocks
@@ -290,6 +306,98 @@ void ImplicitObjective::linearize(const Vertices& X) {
     if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));  // dp/dV < 0: adds
     Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()) =
         B.inverse();
+  }
+  if (assemble) {
+    assemble_multigrid_matrix();
+    const bool ok = amg_built_ ? amg_.refresh(amg_matrix_) : amg_.setup(amg_matrix_, X.data());
+    amg_built_ = ok;
+    amg_h_ = h_;
+  }
+}
+
+void ImplicitObjective::choose_preconditioner() {
+  // The automatic rule: block Jacobi for the first kDecide Newton iterations on this mesh; then
+  // multigrid for good when they took more than kProducts preconditioner applications each
+  // (the icosphere and a UV sphere take 5-6, the irregular meshes 15-55: see docs/study.md).
+  // A count, not a time, so the choice does not depend on the machine's load.
+  constexpr long kDecide = 6, kProducts = 10;
+  bool want = false;
+  if (const char* dev = std::getenv("BALLOON_DEV_PRECONDITIONER")) {  // DEV ONLY
+    if (std::string(dev) == "jacobi") mode_ = ImplicitPreconditioner::BlockJacobi;
+    if (std::string(dev) == "multigrid") mode_ = ImplicitPreconditioner::Multigrid;
+  }
+  if (env_->membrane) {
+    want = false;  // the assembled matrix has no membrane blocks: Jacobi only
+  } else if (mode_ == ImplicitPreconditioner::Multigrid) {
+    want = true;
+  } else if (mode_ == ImplicitPreconditioner::Automatic) {
+    want = amg_active_ ||
+           (linearizations_ == kDecide && preconditioner_calls_ > kProducts * linearizations_);
+  }
+  if (!amg_active_) ++linearizations_;
+  if (want != amg_active_) Xl_.resize(0, 3);  // a full linearisation builds (or drops) it
+  amg_active_ = want;
+}
+
+void ImplicitObjective::assemble_multigrid_matrix() {
+  const Edges& E = env_->rest.edges();
+  const Eigen::Index n = blocks_.rows(), m = E.rows();
+  const int* ed = E.data();
+  if (amg_diag_pos_.size() != static_cast<size_t>(3 * n)) {
+    // the pattern: every vertex's diagonal block and every edge's two blocks
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(static_cast<size_t>(9 * (n + 2 * m)));
+    auto block = [&t](int a, int b) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) t.emplace_back(3 * a + r, 3 * b + c, 0.0);
+    };
+    for (int i = 0; i < n; ++i) block(i, i);
+    for (Eigen::Index e = 0; e < m; ++e) {
+      block(ed[2 * e], ed[2 * e + 1]);
+      block(ed[2 * e + 1], ed[2 * e]);
+    }
+    amg_matrix_.resize(3 * n, 3 * n);
+    amg_matrix_.setFromTriplets(t.begin(), t.end());
+    amg_matrix_.makeCompressed();
+    const int* outer = amg_matrix_.outerIndexPtr();
+    const int* inner = amg_matrix_.innerIndexPtr();
+    auto where = [&](int row, int col) {
+      return static_cast<int>(std::lower_bound(inner + outer[row], inner + outer[row + 1], col) - inner);
+    };
+    amg_diag_pos_.resize(static_cast<size_t>(3 * n));
+    for (int i = 0; i < n; ++i)
+      for (int r = 0; r < 3; ++r) amg_diag_pos_[static_cast<size_t>(3 * i + r)] = where(3 * i + r, 3 * i);
+    amg_edge_pos_.resize(static_cast<size_t>(6 * m));
+    for (Eigen::Index e = 0; e < m; ++e) {
+      const int i = ed[2 * e], j = ed[2 * e + 1];
+      for (int r = 0; r < 3; ++r) {
+        amg_edge_pos_[static_cast<size_t>(6 * e + r)] = where(3 * i + r, 3 * j);
+        amg_edge_pos_[static_cast<size_t>(6 * e + 3 + r)] = where(3 * j + r, 3 * i);
+      }
+    }
+  }
+  double* val = amg_matrix_.valuePtr();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Matrix3d B =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(blocks_.row(i).data());
+    B.diagonal().array() += mass_diag_(i);
+    if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) val[amg_diag_pos_[static_cast<size_t>(3 * i + r)] + c] = B(r, c);
+  }
+  const double* wv = gas_ ? wv_.data() : nullptr;
+  for (Eigen::Index e = 0; e < m; ++e) {
+    double W[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // [wv_e]×: the gas's block (i, j); (j, i) is its transpose
+    if (wv) {
+      const double wx = wv[3 * e], wy = wv[3 * e + 1], wz = wv[3 * e + 2];
+      W[1] = -wz, W[2] = wy, W[3] = wz, W[5] = -wx, W[6] = -wy, W[7] = wx;
+    }
+    const double* B = edge_blocks_.row(e).data();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        val[amg_edge_pos_[static_cast<size_t>(6 * e + r)] + c] = -B[3 * r + c] + W[3 * r + c];
+        val[amg_edge_pos_[static_cast<size_t>(6 * e + 3 + r)] + c] = -B[3 * r + c] + W[3 * c + r];
+      }
   }
 }
 
@@ -379,6 +487,11 @@ Eigen::VectorXd ImplicitObjective::hessian_diagonal() {
 void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
   const Eigen::Index n = r.rows();
   z.resize(n, 3);
+  if (amg_active_ && amg_.ready()) {
+    amg_.apply(r.data(), z.data());
+    return;
+  }
+  ++preconditioner_calls_;
   const double* rr = r.data();
   const double* b = inverse_blocks_.data();
   double* zz = z.data();

@@ -36,12 +36,20 @@
 
 #include "balloon/physics/envelope.hpp"
 #include "physics/membrane_pass.hpp"
+#include "physics/multigrid.hpp"
 #include "balloon/physics/gas.hpp"
 #include "balloon/physics/newton.hpp"
 
 namespace balloon {
 
 /// The velocity-dependent forces of the step, as dissipation potentials of the new velocity.
+/// The preconditioner of the CG solves (see the file's note).
+enum class ImplicitPreconditioner {
+  Automatic,    ///< block Jacobi, switched to multigrid for good where Jacobi needs many products
+  BlockJacobi,  ///< always block Jacobi
+  Multigrid,    ///< always smoothed-aggregation multigrid (block Jacobi for a membrane)
+};
+
 struct ImplicitDissipation {
   double air = 0;                                  ///< c_air, 1/s
   double drag = 0;                                 ///< k_d = C_d ρ_air A⊥, kg/m (0: no drag)
@@ -67,6 +75,16 @@ class ImplicitObjective final : public Objective {
       override;  // not used by Newton: precondition() is block Jacobi
   bool has_preconditioner() const override { return true; }
   void precondition(const Vertices& r, Vertices& z) override;
+
+  /// Chooses the preconditioner (Automatic by default); takes effect at the next linearize().
+  void set_preconditioner(ImplicitPreconditioner p) { mode_ = p; }
+  /// True when precondition() runs the multigrid V-cycle (else block Jacobi).
+  bool multigrid_active() const { return amg_active_ && amg_.ready(); }
+  /// The matrix the multigrid is built from at the last linearisation (3#V by 3#V, row-major
+  /// unknowns): the Hessian with compressed springs' lateral stiffness clamped to 0 and the
+  /// gas's rank-one term kept on the diagonal blocks only. Empty unless multigrid is active.
+  const detail::SparseRows& multigrid_matrix() const { return amg_matrix_; }
+  const detail::SmoothedAggregationAmg& multigrid() const { return amg_; }
 
   /// True when the last gradient() was taken at X's storage: its edge lengths (#E) and, with
   /// gas, enclosed volume then belong to X (Newton's last evaluation is at the point it returns).
@@ -111,6 +129,19 @@ class ImplicitObjective final : public Objective {
   double volume_ = 0;
   bool have_volume_ = false;
   std::vector<TriangleHessian> face_hessians_;  // membranes: #F projected blocks at Xl_
+  // multigrid: the assembled matrix (pattern fixed per mesh), where each edge's two off-diagonal
+  // blocks and each vertex's diagonal block start in its rows, the edges' 3x3 blocks
+  void assemble_multigrid_matrix();
+  void choose_preconditioner();
+  ImplicitPreconditioner mode_ = ImplicitPreconditioner::Automatic;
+  detail::SparseRows amg_matrix_;
+  std::vector<int> amg_edge_pos_, amg_diag_pos_;  // #E x 6 (3 rows of (i,j), 3 of (j,i)), 3#V
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> edge_blocks_;
+  detail::SmoothedAggregationAmg amg_;
+  bool amg_active_ = false, amg_built_ = false;
+  long linearizations_ = 0, preconditioner_calls_ = 0;  // under Jacobi, for the automatic choice
+  const EnvelopeModel* counted_env_ = nullptr;
+  double amg_h_ = 0;
   MembraneSurvey membrane_survey_;
 };
 
