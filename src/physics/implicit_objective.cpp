@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 #include <cstdlib>
+#include <cstdio>
 #include <string>
 
 #include "physics/forces.hpp"
@@ -36,6 +37,11 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
     amg_diag_pos_.clear();
   }
   if (amg_built_ && amg_h_ != h) amg_built_ = false;  // new masses over h²: new aggregates
+  if (std::getenv("BALLOON_DEV_TRACE")) {  // DEV ONLY
+    static long step = 0, lin0 = 0, pc0 = 0;
+    std::fprintf(stderr, "step %ld lin %ld pc %ld amg %d\n", step++, dev_lin_ - lin0, dev_pc_ - pc0, int(amg_active_));
+    lin0 = dev_lin_, pc0 = dev_pc_;
+  }
   env_ = &env;
   threads_ = threads;
   gas_ = gas;
@@ -213,6 +219,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // The drag's rank-three term depends on the mean velocity, which a common translation
   // changes: it is linearised afresh every time (one pass over the vertices).
   if (kd_ > 0) u_lin_ = drag_velocity(X);
+  ++dev_lin_;
   choose_preconditioner();
   // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
   // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
@@ -309,7 +316,10 @@ void ImplicitObjective::linearize(const Vertices& X) {
   }
   if (assemble) {
     assemble_multigrid_matrix();
-    const bool ok = amg_built_ ? amg_.refresh(amg_matrix_) : amg_.setup(amg_matrix_, X.data());
+    static const long lag = std::getenv("BALLOON_DEV_AMG_LAG") ? std::atol(std::getenv("BALLOON_DEV_AMG_LAG")) : 1;
+    const bool products = ++amg_since_products_ >= lag;
+    if (products || !amg_built_) amg_since_products_ = 0;
+    const bool ok = amg_built_ ? amg_.refresh(amg_matrix_, products) : amg_.setup(amg_matrix_, X.data());
     amg_built_ = ok;
     amg_h_ = h_;
   }
@@ -487,6 +497,7 @@ Eigen::VectorXd ImplicitObjective::hessian_diagonal() {
 void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
   const Eigen::Index n = r.rows();
   z.resize(n, 3);
+  ++dev_pc_;
   if (amg_active_ && amg_.ready()) {
     amg_.apply(r.data(), z.data());
     return;

@@ -142,6 +142,8 @@ class ImplicitObjective final : public Objective {
   long linearizations_ = 0, preconditioner_calls_ = 0;  // under Jacobi, for the automatic choice
   const EnvelopeModel* counted_env_ = nullptr;
   double amg_h_ = 0;
+  long amg_since_products_ = 0;
+  long dev_lin_ = 0, dev_pc_ = 0;
   MembraneSurvey membrane_survey_;
 };
 

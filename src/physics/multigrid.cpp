@@ -1,5 +1,6 @@
 #include "physics/multigrid.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -248,10 +249,14 @@ bool SmoothedAggregationAmg::setup(const SparseRows& A, const double* positions,
   return ok;
 }
 
-bool SmoothedAggregationAmg::refresh(const SparseRows& A) {
+bool SmoothedAggregationAmg::refresh(const SparseRows& A, bool products) {
   if (levels_.empty()) return false;
   levels_[0].A = A;
-  return galerkin();
+  if (products || levels_.size() == 1) return galerkin();
+  const bool coarse_ok = ready_;
+  fine_blocks();
+  ready_ = coarse_ok && (levels_[0].inv_diag.array() > 0).all();
+  return ready_;
 }
 
 bool SmoothedAggregationAmg::galerkin() {
@@ -268,6 +273,8 @@ bool SmoothedAggregationAmg::galerkin() {
     L.res.resize(L.A.rows());
   }
   levels_.back().inv_diag = inverse_diagonal(levels_.back().A);
+  fine_blocks();
+
   // the coarsest level: a dense Cholesky factor L Lᵀ by plain loops (Eigen's blocked one may
   // take OpenMP threads)
   {
@@ -293,6 +300,39 @@ bool SmoothedAggregationAmg::galerkin() {
   }
   for (Level& L : levels_) ready_ = ready_ && (L.inv_diag.array() > 0).all();
   return ready_;
+}
+
+
+void SmoothedAggregationAmg::fine_blocks() {
+    // the finest level's 3x3 blocks: its off-diagonal blocks by block row, its inverted
+    // diagonal blocks (each block row's three rows share one pattern)
+    Level& L = levels_[0];
+    if (levels_.size() < 2) return;
+    L.inv_diag = inverse_diagonal(L.A);
+    const int nb = static_cast<int>(L.A.rows() / 3);
+    const int* outer = L.A.outerIndexPtr();
+    const int* inner = L.A.innerIndexPtr();
+    const double* val = L.A.valuePtr();
+    L.brow.assign(static_cast<size_t>(nb + 1), 0);
+    L.bcol.clear();
+    L.bval.clear();
+    L.dinv.resize(static_cast<size_t>(9 * nb));
+    for (int i = 0; i < nb; ++i) {
+      const int k0 = outer[3 * i], len = outer[3 * i + 1] - k0;
+      for (int t = 0; t < len; t += 3) {
+        const int j = inner[k0 + t] / 3;
+        Eigen::Matrix<double, 3, 3, Eigen::RowMajor> a;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) a(r, c) = val[outer[3 * i + r] + t + c];
+        if (j == i) {
+          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(L.dinv.data() + 9 * i) = a.inverse();
+          continue;
+        }
+        L.bcol.push_back(j);
+        L.bval.insert(L.bval.end(), a.data(), a.data() + 9);
+      }
+      L.brow[static_cast<size_t>(i + 1)] = static_cast<int>(L.bcol.size());
+    }
 }
 
 double SmoothedAggregationAmg::operator_complexity() const {
@@ -322,32 +362,87 @@ void SmoothedAggregationAmg::cycle(size_t l) const {
     }
     return;
   }
+  double* xx = x.data();
+  const double* bb = b.data();
+  double* rr = L.res.data();
+  if (!L.brow.empty()) {
+    // 3x3 blocks: block Gauss–Seidel. The forward sweep from zero sees only the blocks left of
+    // the diagonal, and leaves the residual −Σ_{j>i} A_ij x_j, taken in a second pass.
+    const int nb = static_cast<int>(L.brow.size()) - 1;
+    const int* br = L.brow.data();
+    const int* bc = L.bcol.data();
+    const double* bv = L.bval.data();
+    const double* di = L.dinv.data();
+    for (int i = 0; i < nb; ++i) {
+      double s0 = bb[3 * i], s1 = bb[3 * i + 1], s2 = bb[3 * i + 2];
+      for (int k = br[i]; k < br[i + 1]; ++k) {
+        const int j = bc[k];
+        if (j > i) break;  // columns sorted; x_j = 0 beyond i
+        const double* a = bv + 9 * k;
+        const double* xj = xx + 3 * j;
+        s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
+        s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
+        s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+      }
+      const double* d = di + 9 * i;
+      xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
+      xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
+      xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
+    }
+    for (int i = 0; i < nb; ++i) {
+      double s0 = 0, s1 = 0, s2 = 0;
+      for (int k = br[i]; k < br[i + 1]; ++k) {
+        const int j = bc[k];
+        if (j <= i) continue;
+        const double* a = bv + 9 * k;
+        const double* xj = xx + 3 * j;
+        s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
+        s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
+        s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+      }
+      rr[3 * i] = s0, rr[3 * i + 1] = s1, rr[3 * i + 2] = s2;
+    }
+    const Level& C = levels_[l + 1];
+    times<false>(L.R, rr, C.b.data());
+    cycle(l + 1);
+    times<true>(L.P, C.x.data(), xx);
+    for (int i = nb - 1; i >= 0; --i) {  // backward block Gauss–Seidel
+      double s0 = bb[3 * i], s1 = bb[3 * i + 1], s2 = bb[3 * i + 2];
+      for (int k = br[i]; k < br[i + 1]; ++k) {
+        const double* a = bv + 9 * k;
+        const double* xj = xx + 3 * bc[k];
+        s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
+        s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
+        s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+      }
+      const double* d = di + 9 * i;
+      xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
+      xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
+      xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
+    }
+    return;
+  }
   const int nr = static_cast<int>(L.A.rows());
   const int* outer = L.A.outerIndexPtr();
   const int* inner = L.A.innerIndexPtr();
   const double* val = L.A.valuePtr();
   const double* id = L.inv_diag.data();
-  double* xx = x.data();
-  const double* bb = b.data();
-  // forward Gauss–Seidel from zero
+  // forward Gauss–Seidel from zero, the residual, the coarse correction, backward Gauss–Seidel
   x.setZero();
   for (int q = 0; q < nr; ++q) {
     double s = bb[q];
     for (int k = outer[q]; k < outer[q + 1]; ++k) s -= val[k] * xx[inner[k]];
     xx[q] += s * id[q];
   }
-  // residual, restricted; the coarse correction
-  double* rr = L.res.data();
   for (int q = 0; q < nr; ++q) {
     double s = bb[q];
     for (int k = outer[q]; k < outer[q + 1]; ++k) s -= val[k] * xx[inner[k]];
     rr[q] = s;
   }
   const Level& C = levels_[l + 1];
-  times<false>(L.R, L.res.data(), C.b.data());
+  times<false>(L.R, rr, C.b.data());
   cycle(l + 1);
   times<true>(L.P, C.x.data(), xx);
-  // backward Gauss–Seidel
   for (int q = nr - 1; q >= 0; --q) {
     double s = bb[q];
     for (int k = outer[q]; k < outer[q + 1]; ++k) s -= val[k] * xx[inner[k]];

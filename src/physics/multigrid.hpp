@@ -16,7 +16,8 @@
 /// factored by Cholesky. refresh() keeps the aggregates and prolongators and recomputes only the
 /// Galerkin products and the factor for a new matrix of the same pattern.
 ///
-/// apply() is one V-cycle from a zero guess: a forward Gauss–Seidel sweep, the coarse
+/// apply() is one V-cycle from a zero guess: a forward Gauss–Seidel sweep (3x3 block Gauss–Seidel
+/// on the finest level, point Gauss–Seidel below), the coarse
 /// correction, a backward Gauss–Seidel sweep, so the preconditioner is symmetric, and positive
 /// definite whenever A is (the two sweeps are each other's adjoint, and each is convergent for an
 /// SPD A). Everything runs on one thread in a fixed order: the result does not depend on the
@@ -43,8 +44,10 @@ class SmoothedAggregationAmg {
   /// Builds the hierarchy for A (3n by 3n, symmetric, full pattern) and positions (n by 3,
   /// row-major). False when it could not (a coarse matrix that is not positive definite).
   bool setup(const SparseRows& A, const double* positions, const AmgOptions& options = {});
-  /// New values for the finest matrix (same pattern as setup's): the Galerkin products again.
-  bool refresh(const SparseRows& A);
+  /// New values for the finest matrix (same pattern as setup's), for the smoother; with
+  /// `products` the Galerkin products and the coarse factor again (else the coarse levels keep
+  /// the older matrix's: the cycle stays symmetric positive definite, only less exact).
+  bool refresh(const SparseRows& A, bool products = true);
   /// z = M⁻¹ r (3n each), one symmetric V-cycle.
   void apply(const double* r, double* z) const;
   bool ready() const { return ready_; }
@@ -59,9 +62,14 @@ class SmoothedAggregationAmg {
     SparseRows A;        // this level's matrix
     SparseRows P, R;     // to the next coarser level and back (R = Pᵀ); empty on the coarsest
     Eigen::VectorXd inv_diag;
+    // the finest level in 3x3 blocks: block rows' off-diagonal blocks (columns, 9 values each,
+    // row-major) and inverted diagonal blocks
+    std::vector<int> brow, bcol;
+    std::vector<double> bval, dinv;
     mutable Eigen::VectorXd x, b, res;
   };
   bool galerkin();  // A_{l+1} = R_l A_l P_l for all l, inverse diagonals and the coarse factor
+  void fine_blocks();  // the finest level's 3x3 block form and inverse diagonal
   void cycle(size_t l) const;
   std::vector<Level> levels_;
   Eigen::MatrixXd coarse_;  // the coarsest matrix's Cholesky factor (lower triangle)
