@@ -79,6 +79,7 @@ add_executable(physics_tests
   physics/simulation_test.cpp
   physics/bdf2_test.cpp
   physics/implicit_objective_test.cpp
+  physics/multigrid_test.cpp
   physics/membrane_test.cpp
   physics/membrane_dynamics_test.cpp
   physics/world_test.cpp

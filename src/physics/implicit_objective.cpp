@@ -4,9 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
-#include <cstdlib>
-#include <cstdio>
-#include <string>
 
 #include "physics/forces.hpp"
 #include "physics/simulation_internal.hpp"
@@ -28,20 +25,29 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
   if (env_ != &env || (gas_ == nullptr) != (gas == nullptr) || Xl_.rows() != x_n.rows() ||
       lateral_.size() != env.rest.edges().rows())
     Xl_.resize(0, 3);
-  if (counted_env_ != &env || amg_diag_pos_.size() != static_cast<size_t>(3 * x_n.rows())) {
+  if (counted_env_ != &env || counted_vertices_ != x_n.rows()) {
     // a new mesh: the automatic choice is made afresh, the multigrid's pattern built again
     counted_env_ = &env;
-    linearizations_ = preconditioner_calls_ = 0;
-    amg_active_ = amg_built_ = false;
+    counted_vertices_ = x_n.rows();
+    linearizations_ = preconditioner_calls_ = steps_ = step_linearizations_ = 0;
+    amg_active_ = amg_built_ = amg_chosen_ = false;
     amg_edge_pos_.clear();
     amg_diag_pos_.clear();
   }
   if (amg_built_ && amg_h_ != h) amg_built_ = false;  // new masses over h²: new aggregates
-  if (std::getenv("BALLOON_DEV_TRACE")) {  // DEV ONLY
-    static long step = 0, lin0 = 0, pc0 = 0;
-    std::fprintf(stderr, "step %ld lin %ld pc %ld amg %d\n", step++, dev_lin_ - lin0, dev_pc_ - pc0, int(amg_active_));
-    lin0 = dev_lin_, pc0 = dev_pc_;
-  }
+  // The automatic rule, from counts (not times, so that it does not depend on the machine's
+  // load): block Jacobi for the first kSteps steps on a mesh; then multigrid for good where
+  // it took more than kProducts preconditioner applications per Newton iteration (the
+  // icosphere and a UV sphere take 7-9 on the first step, the irregular meshes 35-95), on a mesh
+  // of at least kVertices vertices (below, the hierarchy is one dense factor and Jacobi is
+  // cheaper).
+  constexpr long kSteps = 1, kProducts = 15;
+  constexpr Eigen::Index kVertices = 256;
+  if (mode_ == ImplicitPreconditioner::Automatic && !amg_chosen_ && steps_ == kSteps && !env.membrane)
+    amg_chosen_ = x_n.rows() >= kVertices && preconditioner_calls_ > kProducts * linearizations_;
+  ++steps_;
+  step_linearizations_ = 0;
+  amg_suspended_ = false;
   env_ = &env;
   threads_ = threads;
   gas_ = gas;
@@ -219,7 +225,6 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // The drag's rank-three term depends on the mean velocity, which a common translation
   // changes: it is linearised afresh every time (one pass over the vertices).
   if (kd_ > 0) u_lin_ = drag_velocity(X);
-  ++dev_lin_;
   choose_preconditioner();
   // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
   // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
@@ -316,34 +321,33 @@ void ImplicitObjective::linearize(const Vertices& X) {
   }
   if (assemble) {
     assemble_multigrid_matrix();
-    static const long lag = std::getenv("BALLOON_DEV_AMG_LAG") ? std::atol(std::getenv("BALLOON_DEV_AMG_LAG")) : 1;
-    const bool products = ++amg_since_products_ >= lag;
+    // The Galerkin products (most of a refresh's cost) every kProductsEvery-th linearisation;
+    // in between the coarse levels keep the older ones and only the smoother takes the new
+    // matrix (bear.obj: 9.3 against 10.8 ms a step over 50 steps, the same CG count).
+    constexpr long kProductsEvery = 4;
+    const bool products = ++amg_since_products_ >= kProductsEvery;
     if (products || !amg_built_) amg_since_products_ = 0;
-    const bool ok = amg_built_ ? amg_.refresh(amg_matrix_, products) : amg_.setup(amg_matrix_, X.data());
+    const bool ok = amg_built_ ? amg_.refresh(amg_matrix_, products) : amg_.setup(amg_matrix_);
     amg_built_ = ok;
     amg_h_ = h_;
   }
 }
 
 void ImplicitObjective::choose_preconditioner() {
-  // The automatic rule: block Jacobi for the first kDecide Newton iterations on this mesh; then
-  // multigrid for good when they took more than kProducts preconditioner applications each
-  // (the icosphere and a UV sphere take 5-6, the irregular meshes 15-55: see docs/study.md).
-  // A count, not a time, so the choice does not depend on the machine's load.
-  constexpr long kDecide = 6, kProducts = 10;
   bool want = false;
-  if (const char* dev = std::getenv("BALLOON_DEV_PRECONDITIONER")) {  // DEV ONLY
-    if (std::string(dev) == "jacobi") mode_ = ImplicitPreconditioner::BlockJacobi;
-    if (std::string(dev) == "multigrid") mode_ = ImplicitPreconditioner::Multigrid;
-  }
   if (env_->membrane) {
     want = false;  // the assembled matrix has no membrane blocks: Jacobi only
   } else if (mode_ == ImplicitPreconditioner::Multigrid) {
     want = true;
   } else if (mode_ == ImplicitPreconditioner::Automatic) {
-    want = amg_active_ ||
-           (linearizations_ == kDecide && preconditioner_calls_ > kProducts * linearizations_);
+    want = amg_chosen_;  // see begin_step
   }
+  // Negative curvature met under multigrid (a slack or buckling state): block Jacobi for the
+  // rest of the step. CG stops there and Newton takes the iterate so far, which with multigrid
+  // was a short step, repeated while the chord linearisation was kept (heart_foil.obj stalled at
+  // step 33 so); block Jacobi's longer iterates got past.
+  if (amg_suspended_) want = false;
+  ++step_linearizations_;
   if (!amg_active_) ++linearizations_;
   if (want != amg_active_) Xl_.resize(0, 3);  // a full linearisation builds (or drops) it
   amg_active_ = want;
@@ -395,18 +399,16 @@ void ImplicitObjective::assemble_multigrid_matrix() {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) val[amg_diag_pos_[static_cast<size_t>(3 * i + r)] + c] = B(r, c);
   }
-  const double* wv = gas_ ? wv_.data() : nullptr;
+  // (the gas's geometric stiffness −(p − p_amb) ∇²V is left out: without the rank-one term's
+  // off-diagonal part, which the assembled matrix cannot hold sparsely, it made the matrix
+  // indefinite along the inflation mode at a high fill, and keeping it changed no CG count on
+  // bear, quadknot, spot or torus)
   for (Eigen::Index e = 0; e < m; ++e) {
-    double W[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // [wv_e]×: the gas's block (i, j); (j, i) is its transpose
-    if (wv) {
-      const double wx = wv[3 * e], wy = wv[3 * e + 1], wz = wv[3 * e + 2];
-      W[1] = -wz, W[2] = wy, W[3] = wz, W[5] = -wx, W[6] = -wy, W[7] = wx;
-    }
     const double* B = edge_blocks_.row(e).data();
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
-        val[amg_edge_pos_[static_cast<size_t>(6 * e + r)] + c] = -B[3 * r + c] + W[3 * r + c];
-        val[amg_edge_pos_[static_cast<size_t>(6 * e + 3 + r)] + c] = -B[3 * r + c] + W[3 * c + r];
+        val[amg_edge_pos_[static_cast<size_t>(6 * e + r)] + c] = -B[3 * r + c];
+        val[amg_edge_pos_[static_cast<size_t>(6 * e + 3 + r)] + c] = -B[3 * r + c];
       }
   }
 }
@@ -469,6 +471,18 @@ void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
   const double* mh2 = mass_diag_.data();  // m/h² (+ c_air m / h)
   const double* s1 = part_[1].data();
   double* o = out.data();
+  struct Curvature {  // under multigrid, Pᵀ H P ≤ 0 suspends it for the rest of the step
+    ImplicitObjective& f;
+    const double* p;
+    const double* o;
+    Eigen::Index size;
+    ~Curvature() {
+      if (!f.amg_active_) return;
+      double c = 0;
+      for (Eigen::Index q = 0; q < size; ++q) c += p[q] * o[q];
+      if (!(c > 0)) f.amg_suspended_ = true;
+    }
+  } curvature{*this, p, o, 3 * n};
   if (!drag) {
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {
@@ -497,7 +511,6 @@ Eigen::VectorXd ImplicitObjective::hessian_diagonal() {
 void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
   const Eigen::Index n = r.rows();
   z.resize(n, 3);
-  ++dev_pc_;
   if (amg_active_ && amg_.ready()) {
     amg_.apply(r.data(), z.data());
     return;

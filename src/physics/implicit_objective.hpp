@@ -27,7 +27,17 @@
 /// projected 9 by 9 block of every triangle, cached by linearize, to the Hessian product (its
 /// springs have k = 0, so the edges carry the damping only). Edges and faces
 /// run in two fixed halves, on two threads when asked. The preconditioner is block Jacobi (3×3 per
-/// vertex). (A coarse correction on the translation was tried for air damping and drag and dropped:
+/// vertex) or smoothed-aggregation multigrid (multigrid.hpp) built from the assembled matrix:
+/// mass/h², the springs with compressed springs' lateral stiffness clamped to 0 (as block
+/// Jacobi's), edge damping and the gas's rank-one term on the diagonal blocks only (the gas's
+/// geometric stiffness is left out: the matrix stays positive definite). Its aggregates and prolongators are kept for the mesh and h, its
+/// Galerkin products refreshed at every fourth full linearisation (chord steps keep it all).
+/// Automatic (the default): block Jacobi for the first step on a mesh, then multigrid for
+/// good on a spring envelope of at least 256 vertices where it took more than 15
+/// preconditioner applications per Newton iteration; under multigrid a step that meets negative
+/// curvature (pᵀ H p ≤ 0 in a Hessian product) finishes with block Jacobi. The choice is made
+/// from counts, so it does not depend on load, and the preconditioner runs on one thread, so a
+/// step's result does not depend on the thread count. (A coarse correction on the translation was tried for air damping and drag and dropped:
 /// once the step starts from the centre of mass's exact step, it changed no CG count on the default
 /// scene and three of 86 on a drag-dominated one, for a pass per CG iteration.)
 
@@ -81,8 +91,9 @@ class ImplicitObjective final : public Objective {
   /// True when precondition() runs the multigrid V-cycle (else block Jacobi).
   bool multigrid_active() const { return amg_active_ && amg_.ready(); }
   /// The matrix the multigrid is built from at the last linearisation (3#V by 3#V, row-major
-  /// unknowns): the Hessian with compressed springs' lateral stiffness clamped to 0 and the
-  /// gas's rank-one term kept on the diagonal blocks only. Empty unless multigrid is active.
+  /// unknowns): the Hessian with compressed springs' lateral stiffness clamped to 0, without the
+  /// gas's geometric stiffness, and with its rank-one term on the diagonal blocks only. Empty
+  /// unless multigrid has been active.
   const detail::SparseRows& multigrid_matrix() const { return amg_matrix_; }
   const detail::SmoothedAggregationAmg& multigrid() const { return amg_; }
 
@@ -139,11 +150,17 @@ class ImplicitObjective final : public Objective {
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> edge_blocks_;
   detail::SmoothedAggregationAmg amg_;
   bool amg_active_ = false, amg_built_ = false;
-  long linearizations_ = 0, preconditioner_calls_ = 0;  // under Jacobi, for the automatic choice
+  // for the automatic choice: Newton iterations and preconditioner applications under Jacobi,
+  // steps on this mesh, Newton iterations in the current step
+  long linearizations_ = 0, preconditioner_calls_ = 0, steps_ = 0, step_linearizations_ = 0;
+  bool amg_chosen_ = false, amg_suspended_ = false;
+  bool negative_curvature_ = false;
+  const double* last_g_ = nullptr;  // the last gradient()'s G
+  double chord_g2_ = 0;             // max_i |G_i|² at the last linearize()  // met since the last full linearisation, on a multigrid mesh
   const EnvelopeModel* counted_env_ = nullptr;
+  Eigen::Index counted_vertices_ = -1;
   double amg_h_ = 0;
   long amg_since_products_ = 0;
-  long dev_lin_ = 0, dev_pc_ = 0;
   MembraneSurvey membrane_survey_;
 };
 

@@ -1,460 +1,427 @@
 #include "physics/multigrid.hpp"
 
 #include <Eigen/LU>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace balloon::detail {
 namespace {
 
-/// Nodes of a level: node k owns the unknowns offset[k] .. offset[k+1] − 1.
-struct Nodes {
-  std::vector<int> offset;  // #nodes + 1
-  std::vector<int> of;      // node of each unknown
-  int count() const { return static_cast<int>(offset.size()) - 1; }
-};
+/// The 3x3 blocks of a scalar row-major matrix whose pattern is made of full 3x3 blocks (each
+/// block row's three rows share one pattern).
+void to_blocks(const SparseRows& A, BlockRows& B) {
+  const int n = static_cast<int>(A.rows() / 3);
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* val = A.valuePtr();
+  B.n = n;
+  B.row.assign(static_cast<size_t>(n + 1), 0);
+  B.col.clear();
+  B.val.clear();
+  B.diag.assign(static_cast<size_t>(n), -1);
+  for (int i = 0; i < n; ++i) {
+    const int k0 = outer[3 * i], len = outer[3 * i + 1] - k0;
+    for (int t = 0; t < len; t += 3) {
+      const int j = inner[k0 + t] / 3;
+      if (j == i) B.diag[static_cast<size_t>(i)] = static_cast<int>(B.col.size());
+      B.col.push_back(j);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) B.val.push_back(val[outer[3 * i + r] + t + c]);
+    }
+    B.row[static_cast<size_t>(i + 1)] = static_cast<int>(B.col.size());
+  }
+}
 
-Nodes nodes_from_sizes(const std::vector<int>& sizes) {
-  Nodes N;
-  N.offset.assign(sizes.size() + 1, 0);
-  for (size_t k = 0; k < sizes.size(); ++k) N.offset[k + 1] = N.offset[k] + sizes[k];
-  N.of.resize(static_cast<size_t>(N.offset.back()));
-  for (size_t k = 0; k < sizes.size(); ++k)
-    for (int q = N.offset[k]; q < N.offset[k + 1]; ++q) N.of[static_cast<size_t>(q)] = static_cast<int>(k);
-  return N;
+double frobenius(const double* a) {
+  double s = 0;
+  for (int q = 0; q < 9; ++q) s += a[q] * a[q];
+  return std::sqrt(s);
 }
 
 /// Aggregates of the nodes from the strong connections of A (see multigrid.hpp); −1: none.
-std::vector<int> aggregate(const SparseRows& A, const Nodes& N, double theta, int& count) {
-  const int nn = N.count();
-  // block norms² per node pair, rows of node pairs in the order met
-  std::vector<std::vector<std::pair<int, double>>> adj(static_cast<size_t>(nn));
-  std::vector<double> self(static_cast<size_t>(nn), 0.0);
-  std::vector<int> slot(static_cast<size_t>(nn), -1);
-  for (int I = 0; I < nn; ++I) {
-    auto& row = adj[static_cast<size_t>(I)];
-    for (int q = N.offset[I]; q < N.offset[I + 1]; ++q)
-      for (SparseRows::InnerIterator it(A, q); it; ++it) {
-        const int J = N.of[static_cast<size_t>(it.col())];
-        const double v2 = it.value() * it.value();
-        if (J == I) {
-          self[static_cast<size_t>(I)] += v2;
-          continue;
-        }
-        int& s = slot[static_cast<size_t>(J)];
-        if (s < 0) {
-          s = static_cast<int>(row.size());
-          row.emplace_back(J, 0.0);
-        }
-        row[static_cast<size_t>(s)].second += v2;
+std::vector<int> aggregate(const BlockRows& A, double theta, int& count) {
+  const int n = A.n;
+  std::vector<double> self(static_cast<size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i)
+    self[static_cast<size_t>(i)] = A.diag[static_cast<size_t>(i)] >= 0
+                                       ? frobenius(&A.val[9 * static_cast<size_t>(A.diag[static_cast<size_t>(i)])])
+                                       : 0.0;
+  // strong neighbours per node, with their strength
+  std::vector<int> srow(static_cast<size_t>(n + 1), 0), scol;
+  std::vector<double> sval;
+  for (int i = 0; i < n; ++i) {
+    for (int k = A.row[static_cast<size_t>(i)]; k < A.row[static_cast<size_t>(i + 1)]; ++k) {
+      const int j = A.col[static_cast<size_t>(k)];
+      if (j == i) continue;
+      const double s = frobenius(&A.val[9 * static_cast<size_t>(k)]);
+      if (s > theta * std::sqrt(self[static_cast<size_t>(i)] * self[static_cast<size_t>(j)])) {
+        scol.push_back(j);
+        sval.push_back(s);
       }
-    for (const auto& [J, v] : row) slot[static_cast<size_t>(J)] = -1;
-  }
-  // keep the strong ones: |A_IJ|_F > θ sqrt(|A_II|_F |A_JJ|_F)
-  for (int I = 0; I < nn; ++I) {
-    auto& row = adj[static_cast<size_t>(I)];
-    std::vector<std::pair<int, double>> strong;
-    for (const auto& [J, v] : row) {
-      const double s = std::sqrt(v), ref = theta * std::sqrt(std::sqrt(self[static_cast<size_t>(I)]) *
-                                                             std::sqrt(self[static_cast<size_t>(J)]));
-      if (s > ref) strong.emplace_back(J, s);
     }
-    std::sort(strong.begin(), strong.end());
-    row.swap(strong);
+    srow[static_cast<size_t>(i + 1)] = static_cast<int>(scol.size());
   }
-  std::vector<int> agg(static_cast<size_t>(nn), -1);
+  std::vector<int> agg(static_cast<size_t>(n), -1);
   count = 0;
+  auto begin = [&](int i) { return srow[static_cast<size_t>(i)]; };
+  auto end = [&](int i) { return srow[static_cast<size_t>(i + 1)]; };
   // 1: a node whose strong neighbours are all free starts an aggregate with them
-  for (int I = 0; I < nn; ++I) {
-    const auto& row = adj[static_cast<size_t>(I)];
-    if (agg[static_cast<size_t>(I)] >= 0 || row.empty()) continue;
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<size_t>(i)] >= 0 || begin(i) == end(i)) continue;
     bool free = true;
-    for (const auto& [J, s] : row) free = free && agg[static_cast<size_t>(J)] < 0;
+    for (int k = begin(i); k < end(i) && free; ++k) free = agg[static_cast<size_t>(scol[static_cast<size_t>(k)])] < 0;
     if (!free) continue;
-    agg[static_cast<size_t>(I)] = count;
-    for (const auto& [J, s] : row) agg[static_cast<size_t>(J)] = count;
+    agg[static_cast<size_t>(i)] = count;
+    for (int k = begin(i); k < end(i); ++k) agg[static_cast<size_t>(scol[static_cast<size_t>(k)])] = count;
     ++count;
   }
   // 2: the rest join the first pass's aggregate they are most strongly tied to
   const std::vector<int> first = agg;
-  for (int I = 0; I < nn; ++I) {
-    if (agg[static_cast<size_t>(I)] >= 0) continue;
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<size_t>(i)] >= 0) continue;
     double best = 0;
-    for (const auto& [J, s] : adj[static_cast<size_t>(I)])
-      if (first[static_cast<size_t>(J)] >= 0 && s > best) {
-        best = s;
-        agg[static_cast<size_t>(I)] = first[static_cast<size_t>(J)];
+    for (int k = begin(i); k < end(i); ++k) {
+      const int a = first[static_cast<size_t>(scol[static_cast<size_t>(k)])];
+      if (a >= 0 && sval[static_cast<size_t>(k)] > best) {
+        best = sval[static_cast<size_t>(k)];
+        agg[static_cast<size_t>(i)] = a;
       }
+    }
   }
   // 3: what is left with strong ties forms aggregates with its free strong neighbours
-  for (int I = 0; I < nn; ++I) {
-    const auto& row = adj[static_cast<size_t>(I)];
-    if (agg[static_cast<size_t>(I)] >= 0 || row.empty()) continue;
-    agg[static_cast<size_t>(I)] = count;
-    for (const auto& [J, s] : row)
-      if (agg[static_cast<size_t>(J)] < 0) agg[static_cast<size_t>(J)] = count;
+  for (int i = 0; i < n; ++i) {
+    if (agg[static_cast<size_t>(i)] >= 0 || begin(i) == end(i)) continue;
+    agg[static_cast<size_t>(i)] = count;
+    for (int k = begin(i); k < end(i); ++k)
+      if (agg[static_cast<size_t>(scol[static_cast<size_t>(k)])] < 0) agg[static_cast<size_t>(scol[static_cast<size_t>(k)])] = count;
     ++count;
   }
   return agg;
 }
 
-/// y = A x (or y += A x), a plain loop over the rows: Eigen's own product takes OpenMP threads
-/// for large matrices, and this runs on the caller's thread only.
-template <bool kAdd>
-void times(const SparseRows& A, const double* x, double* y) {
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const double* val = A.valuePtr();
-  for (Eigen::Index q = 0; q < A.rows(); ++q) {
-    double s = 0;
-    for (int k = outer[q]; k < outer[q + 1]; ++k) s += val[k] * x[inner[k]];
-    y[q] = kAdd ? y[q] + s : s;
+/// ρ(D⁻¹ A_s) of the scalar matrix A_s (block traces / 3), by 20 power iterations on
+/// D^{-1/2} A_s D^{-1/2} from a fixed start.
+double spectral_radius(const BlockRows& A, const std::vector<double>& as, const std::vector<double>& d) {
+  const int n = A.n;
+  std::vector<double> s(static_cast<size_t>(n)), v(static_cast<size_t>(n)), w(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    s[static_cast<size_t>(i)] = 1.0 / std::sqrt(d[static_cast<size_t>(i)]);
+    v[static_cast<size_t>(i)] = 1.0 + 0.37 * std::sin(1.3 * double(i));
   }
-}
-
-/// ρ(D⁻¹ A) estimated by 20 power iterations on D^{-1/2} A D^{-1/2} from a fixed start.
-double spectral_radius(const SparseRows& A, const Eigen::VectorXd& inv_diag) {
-  const Eigen::VectorXd s = inv_diag.cwiseSqrt();
-  Eigen::VectorXd v(A.rows());
-  for (Eigen::Index q = 0; q < v.size(); ++q) v(q) = 1.0 + 0.37 * std::sin(1.3 * double(q));
   double rho = 0;
   for (int it = 0; it < 20; ++it) {
-    v /= v.norm();
-    const Eigen::VectorXd sv = s.cwiseProduct(v);
-    Eigen::VectorXd w(v.size());
-    times<false>(A, sv.data(), w.data());
-    w = s.cwiseProduct(w);
-    rho = v.dot(w);
-    v = w;
+    double norm = 0;
+    for (double t : v) norm += t * t;
+    norm = std::sqrt(norm);
+    for (double& t : v) t /= norm;
+    rho = 0;
+    for (int i = 0; i < n; ++i) {
+      double acc = 0;
+      for (int k = A.row[static_cast<size_t>(i)]; k < A.row[static_cast<size_t>(i + 1)]; ++k) {
+        const int j = A.col[static_cast<size_t>(k)];
+        acc += as[static_cast<size_t>(k)] * s[static_cast<size_t>(j)] * v[static_cast<size_t>(j)];
+      }
+      w[static_cast<size_t>(i)] = s[static_cast<size_t>(i)] * acc;
+      rho += v[static_cast<size_t>(i)] * w[static_cast<size_t>(i)];
+    }
+    v.swap(w);
   }
   return rho;
 }
 
-Eigen::VectorXd inverse_diagonal(const SparseRows& A) {
-  Eigen::VectorXd d(A.rows());
-  for (Eigen::Index q = 0; q < A.rows(); ++q) {
-    const double a = A.coeff(q, q);
-    d(q) = a > 0 ? 1.0 / a : 0.0;
+/// y_i (+)= Σ_J W(i, J) x_J over 3-vectors, W a scalar CSR matrix.
+template <bool kAdd>
+void times3(const std::vector<int>& row, const std::vector<int>& col, const std::vector<double>& val,
+            const double* x, double* y) {
+  const int n = static_cast<int>(row.size()) - 1;
+  for (int i = 0; i < n; ++i) {
+    double s0 = 0, s1 = 0, s2 = 0;
+    for (int k = row[static_cast<size_t>(i)]; k < row[static_cast<size_t>(i + 1)]; ++k) {
+      const double w = val[static_cast<size_t>(k)];
+      const double* xj = x + 3 * col[static_cast<size_t>(k)];
+      s0 += w * xj[0];
+      s1 += w * xj[1];
+      s2 += w * xj[2];
+    }
+    if (kAdd) {
+      y[3 * i] += s0, y[3 * i + 1] += s1, y[3 * i + 2] += s2;
+    } else {
+      y[3 * i] = s0, y[3 * i + 1] = s1, y[3 * i + 2] = s2;
+    }
   }
-  return d;
 }
 
 }  // namespace
 
-bool SmoothedAggregationAmg::setup(const SparseRows& A, const double* positions, const AmgOptions& o0) {
-  AmgOptions o = o0;  // DEV ONLY
-  if (const char* v = std::getenv("BALLOON_DEV_AMG_THETA")) o.strength = std::atof(v);
-  if (const char* v = std::getenv("BALLOON_DEV_AMG_ROT")) o.rotations = std::atoi(v) != 0;
-  if (const char* v = std::getenv("BALLOON_DEV_AMG_COARSE")) o.coarse_size = std::atoi(v);
-  if (const char* v = std::getenv("BALLOON_DEV_AMG_SMOOTHP")) o.smooth_prolongator = std::atoi(v) != 0;
-  if (const char* v = std::getenv("BALLOON_DEV_AMG_LEVELS")) o.max_levels = std::atoi(v);
-  if (std::getenv("BALLOON_DEV_AMG_VERBOSE")) {
-    static int once = 0;
-    if (once++ < 3) std::fprintf(stderr, "amg setup n=%ld\n", long(A.rows()));
-  }
+bool SmoothedAggregationAmg::setup(const SparseRows& A, const AmgOptions& o) {
   ready_ = false;
   levels_.clear();
   levels_.emplace_back();
-  levels_[0].A = A;
-  const int n = static_cast<int>(A.rows() / 3);
-  Nodes N = nodes_from_sizes(std::vector<int>(static_cast<size_t>(n), 3));
-  const int nb = o.rotations ? 6 : 3;
-  Eigen::MatrixXd B;  // near-null space of the current level (its rows), beyond the finest
-  while (static_cast<int>(levels_.size()) < o.max_levels && levels_.back().A.rows() > o.coarse_size) {
+  to_blocks(A, levels_[0].A);
+  while (static_cast<int>(levels_.size()) < o.max_levels && 3 * levels_.back().A.n > o.coarse_size) {
     Level& L = levels_.back();
-    L.inv_diag = inverse_diagonal(L.A);
+    const BlockRows& F = L.A;
+    const int n = F.n;
     int na = 0;
-    const std::vector<int> agg = aggregate(L.A, N, o.strength, na);
-    if (na == 0) break;
-    std::vector<std::vector<int>> members(static_cast<size_t>(na));
-    for (int I = 0; I < N.count(); ++I)
-      if (agg[static_cast<size_t>(I)] >= 0) members[static_cast<size_t>(agg[static_cast<size_t>(I)])].push_back(I);
-    // tentative prolongator, aggregate by aggregate
-    std::vector<Eigen::Triplet<double, int>> tp;
-    std::vector<int> sizes(static_cast<size_t>(na));
-    std::vector<Eigen::MatrixXd> coarse_rows(static_cast<size_t>(na));
-    int col = 0;
-    for (int a = 0; a < na; ++a) {
-      const auto& mem = members[static_cast<size_t>(a)];
-      int m = 0;
-      for (int I : mem) m += N.offset[I + 1] - N.offset[I];
-      Eigen::MatrixXd Ba(m, nb);
-      if (levels_.size() == 1) {
-        Eigen::Vector3d c = Eigen::Vector3d::Zero();
-        for (int I : mem) c += Eigen::Vector3d(positions + 3 * I);
-        c /= double(mem.size());
-        int row = 0;
-        for (int I : mem) {
-          const Eigen::Vector3d r = Eigen::Vector3d(positions + 3 * I) - c;
-          Ba.block(row, 0, 3, 3).setIdentity();
-          if (nb == 6) {  // ω × r for ω = e_x, e_y, e_z
-            Ba.block(row, 3, 3, 3) << 0, r.z(), -r.y(), -r.z(), 0, r.x(), r.y(), -r.x(), 0;
-          }
-          row += 3;
-        }
-      } else {
-        int row = 0;
-        for (int I : mem) {
-          const int d = N.offset[I + 1] - N.offset[I];
-          Ba.middleRows(row, d) = B.middleRows(N.offset[I], d);
-          row += d;
-        }
+    const std::vector<int> agg = aggregate(F, o.strength, na);
+    if (na == 0 || na >= n) break;
+    std::vector<int> size(static_cast<size_t>(na), 0);
+    for (int a : agg)
+      if (a >= 0) ++size[static_cast<size_t>(a)];
+    // the scalar filtered matrix and its diagonal
+    std::vector<double> as(F.col.size()), d(static_cast<size_t>(n));
+    for (size_t k = 0; k < F.col.size(); ++k) as[k] = (F.val[9 * k] + F.val[9 * k + 4] + F.val[9 * k + 8]) / 3.0;
+    bool positive = true;
+    for (int i = 0; i < n; ++i) {
+      d[static_cast<size_t>(i)] = as[static_cast<size_t>(F.diag[static_cast<size_t>(i)])];
+      positive = positive && d[static_cast<size_t>(i)] > 0;
+    }
+    if (!positive) return false;
+    const double omega = (4.0 / 3.0) / spectral_radius(F, as, d);
+    // P = (I − ω D⁻¹ A_s) P_tent, row by row (columns sorted)
+    L.prow.assign(static_cast<size_t>(n + 1), 0);
+    L.pcol.clear();
+    L.pval.clear();
+    std::vector<std::pair<int, double>> entries;
+    for (int i = 0; i < n; ++i) {
+      entries.clear();
+      const double f = omega / d[static_cast<size_t>(i)];
+      for (int k = F.row[static_cast<size_t>(i)]; k < F.row[static_cast<size_t>(i + 1)]; ++k) {
+        const int j = F.col[static_cast<size_t>(k)];
+        const int a = agg[static_cast<size_t>(j)];
+        if (a < 0) continue;
+        const double t = 1.0 / std::sqrt(double(size[static_cast<size_t>(a)]));
+        entries.emplace_back(a, (j == i ? t : 0.0) - f * as[static_cast<size_t>(k)] * t);
       }
-      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ba);
-      qr.setThreshold(1e-8);
-      const int r = static_cast<int>(qr.rank());
-      const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(m, r);
-      coarse_rows[static_cast<size_t>(a)] = Q.transpose() * Ba;
-      sizes[static_cast<size_t>(a)] = r;
-      int row = 0;
-      for (int I : mem)
-        for (int q = N.offset[I]; q < N.offset[I + 1]; ++q, ++row)
-          for (int k = 0; k < r; ++k) tp.emplace_back(q, col + k, Q(row, k));
-      col += r;
+      std::sort(entries.begin(), entries.end(),
+                [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (size_t q = 0; q < entries.size(); ++q) {
+        if (q > 0 && entries[q].first == entries[q - 1].first) {
+          L.pval.back() += entries[q].second;
+          continue;
+        }
+        L.pcol.push_back(entries[q].first);
+        L.pval.push_back(entries[q].second);
+      }
+      L.prow[static_cast<size_t>(i + 1)] = static_cast<int>(L.pcol.size());
     }
-    if (col == 0 || col >= L.A.rows()) break;
-    SparseRows Pt(L.A.rows(), col);
-    Pt.setFromTriplets(tp.begin(), tp.end());
-    if (o.smooth_prolongator) {
-      const double omega = (4.0 / 3.0) / spectral_radius(L.A, L.inv_diag);
-      const SparseRows DA = L.inv_diag.asDiagonal() * L.A;
-      L.P = Pt - omega * SparseRows(DA * Pt);
-    } else {
-      L.P = Pt;
-    }
-    L.R = L.P.transpose();
-    B.resize(col, nb);
-    int row = 0;
-    for (int a = 0; a < na; ++a) {
-      B.middleRows(row, sizes[static_cast<size_t>(a)]) = coarse_rows[static_cast<size_t>(a)];
-      row += sizes[static_cast<size_t>(a)];
-    }
-    N = nodes_from_sizes(sizes);
-    const SparseRows AP = L.A * L.P;
-    Level next;
-    next.A = L.R * AP;
-    levels_.push_back(std::move(next));
+    // R = Pᵀ
+    L.rrow.assign(static_cast<size_t>(na + 1), 0);
+    for (int c : L.pcol) ++L.rrow[static_cast<size_t>(c + 1)];
+    for (int a = 0; a < na; ++a) L.rrow[static_cast<size_t>(a + 1)] += L.rrow[static_cast<size_t>(a)];
+    L.rcol.resize(L.pcol.size());
+    L.rval.resize(L.pcol.size());
+    std::vector<int> fill(L.rrow.begin(), L.rrow.end() - 1);
+    for (int i = 0; i < n; ++i)
+      for (int k = L.prow[static_cast<size_t>(i)]; k < L.prow[static_cast<size_t>(i + 1)]; ++k) {
+        const int at = fill[static_cast<size_t>(L.pcol[static_cast<size_t>(k)])]++;
+        L.rcol[static_cast<size_t>(at)] = i;
+        L.rval[static_cast<size_t>(at)] = L.pval[static_cast<size_t>(k)];
+      }
+    levels_.emplace_back();
+    levels_.back().A.n = na;
+    galerkin(levels_.size() - 2);
   }
-  const bool ok = galerkin();
-  if (std::getenv("BALLOON_DEV_AMG_VERBOSE")) {
-    static int once = 0;
-    if (once++ < 3) {
-      for (const Level& L : levels_) std::fprintf(stderr, "  level %ld nnz %ld\n", long(L.A.rows()), long(L.A.nonZeros()));
-      std::fprintf(stderr, "  ok %d complexity %.2f\n", int(ok), operator_complexity());
-    }
+  return factor();
+}
+
+bool SmoothedAggregationAmg::refresh(const SparseRows& A, bool with_products) {
+  if (levels_.empty()) return false;
+  const bool coarse_ok = ready_;
+  to_blocks(A, levels_[0].A);
+  if (with_products || levels_.size() == 1) return products();
+  ready_ = coarse_ok && invert_diagonal(levels_[0]);
+  return ready_;
+}
+
+bool SmoothedAggregationAmg::invert_diagonal(Level& L) {
+  L.dinv.resize(9 * static_cast<size_t>(L.A.n));
+  bool ok = true;
+  for (int i = 0; i < L.A.n; ++i) {
+    const int k = L.A.diag[static_cast<size_t>(i)];
+    if (k < 0) return false;
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> a(&L.A.val[9 * static_cast<size_t>(k)]);
+    ok = ok && a(0, 0) > 0 && a(1, 1) > 0 && a(2, 2) > 0;
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(&L.dinv[9 * static_cast<size_t>(i)]) = a.inverse();
   }
+  const size_t m = 3 * static_cast<size_t>(L.A.n);
+  L.x.resize(m), L.b.resize(m), L.res.resize(m);
   return ok;
 }
 
-bool SmoothedAggregationAmg::refresh(const SparseRows& A, bool products) {
-  if (levels_.empty()) return false;
-  levels_[0].A = A;
-  if (products || levels_.size() == 1) return galerkin();
-  const bool coarse_ok = ready_;
-  fine_blocks();
-  ready_ = coarse_ok && (levels_[0].inv_diag.array() > 0).all();
-  return ready_;
-}
-
-bool SmoothedAggregationAmg::galerkin() {
-  ready_ = false;
-  for (size_t l = 0; l + 1 < levels_.size(); ++l) {
-    Level& L = levels_[l];
-    if (l > 0 || L.inv_diag.size() != L.A.rows() || true) L.inv_diag = inverse_diagonal(L.A);
-    const SparseRows AP = L.A * L.P;
-    levels_[l + 1].A = L.R * AP;
-  }
-  for (Level& L : levels_) {
-    L.x.resize(L.A.rows());
-    L.b.resize(L.A.rows());
-    L.res.resize(L.A.rows());
-  }
-  levels_.back().inv_diag = inverse_diagonal(levels_.back().A);
-  fine_blocks();
-
-  // the coarsest level: a dense Cholesky factor L Lᵀ by plain loops (Eigen's blocked one may
-  // take OpenMP threads)
+void SmoothedAggregationAmg::galerkin(size_t l) {
   {
-    coarse_ = Eigen::MatrixXd(levels_.back().A);
-    const Eigen::Index nc = coarse_.rows();
-    double* a = coarse_.data();  // column-major; the factor in the lower triangle
-    ready_ = true;
-    for (Eigen::Index j = 0; j < nc && ready_; ++j) {
-      double d = a[j + nc * j];
-      for (Eigen::Index k = 0; k < j; ++k) d -= a[j + nc * k] * a[j + nc * k];
-      if (!(d > 0)) {
-        ready_ = false;
-        break;
+    const Level& F = levels_[l];
+    BlockRows& C = levels_[l + 1].A;
+    // C_IJ = Σ_i R_Ii Σ_j A_ij Σ_J P_jJ: a row of C at a time into a dense accumulator
+    const int nc = C.n;
+    std::vector<double> acc(9 * static_cast<size_t>(nc), 0.0);
+    std::vector<int> seen(static_cast<size_t>(nc), -1), cols;
+    C.row.assign(static_cast<size_t>(nc + 1), 0);
+    C.col.clear();
+    C.val.clear();
+    C.diag.assign(static_cast<size_t>(nc), -1);
+    for (int I = 0; I < nc; ++I) {
+      cols.clear();
+      for (int kr = F.rrow[static_cast<size_t>(I)]; kr < F.rrow[static_cast<size_t>(I + 1)]; ++kr) {
+        const int i = F.rcol[static_cast<size_t>(kr)];
+        const double wi = F.rval[static_cast<size_t>(kr)];
+        for (int ka = F.A.row[static_cast<size_t>(i)]; ka < F.A.row[static_cast<size_t>(i + 1)]; ++ka) {
+          const int j = F.A.col[static_cast<size_t>(ka)];
+          const double* a = &F.A.val[9 * static_cast<size_t>(ka)];
+          for (int kp = F.prow[static_cast<size_t>(j)]; kp < F.prow[static_cast<size_t>(j + 1)]; ++kp) {
+            const int J = F.pcol[static_cast<size_t>(kp)];
+            if (seen[static_cast<size_t>(J)] != I) {
+              seen[static_cast<size_t>(J)] = I;
+              cols.push_back(J);
+            }
+            const double w = wi * F.pval[static_cast<size_t>(kp)];
+            double* c = &acc[9 * static_cast<size_t>(J)];
+            for (int q = 0; q < 9; ++q) c[q] += w * a[q];
+          }
+        }
       }
-      d = std::sqrt(d);
-      a[j + nc * j] = d;
-      for (Eigen::Index i = j + 1; i < nc; ++i) {
-        double s = a[i + nc * j];
-        for (Eigen::Index k = 0; k < j; ++k) s -= a[i + nc * k] * a[j + nc * k];
-        a[i + nc * j] = s / d;
+      std::sort(cols.begin(), cols.end());
+      for (int J : cols) {
+        if (J == I) C.diag[static_cast<size_t>(I)] = static_cast<int>(C.col.size());
+        C.col.push_back(J);
+        double* c = &acc[9 * static_cast<size_t>(J)];
+        C.val.insert(C.val.end(), c, c + 9);
+        std::fill(c, c + 9, 0.0);
       }
+      C.row[static_cast<size_t>(I + 1)] = static_cast<int>(C.col.size());
     }
   }
-  for (Level& L : levels_) ready_ = ready_ && (L.inv_diag.array() > 0).all();
-  return ready_;
 }
 
+bool SmoothedAggregationAmg::products() {
+  ready_ = false;
+  for (size_t l = 0; l + 1 < levels_.size(); ++l) galerkin(l);
+  return factor();
+}
 
-void SmoothedAggregationAmg::fine_blocks() {
-    // the finest level's 3x3 blocks: its off-diagonal blocks by block row, its inverted
-    // diagonal blocks (each block row's three rows share one pattern)
-    Level& L = levels_[0];
-    if (levels_.size() < 2) return;
-    L.inv_diag = inverse_diagonal(L.A);
-    const int nb = static_cast<int>(L.A.rows() / 3);
-    const int* outer = L.A.outerIndexPtr();
-    const int* inner = L.A.innerIndexPtr();
-    const double* val = L.A.valuePtr();
-    L.brow.assign(static_cast<size_t>(nb + 1), 0);
-    L.bcol.clear();
-    L.bval.clear();
-    L.dinv.resize(static_cast<size_t>(9 * nb));
-    for (int i = 0; i < nb; ++i) {
-      const int k0 = outer[3 * i], len = outer[3 * i + 1] - k0;
-      for (int t = 0; t < len; t += 3) {
-        const int j = inner[k0 + t] / 3;
-        Eigen::Matrix<double, 3, 3, Eigen::RowMajor> a;
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) a(r, c) = val[outer[3 * i + r] + t + c];
-        if (j == i) {
-          Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(L.dinv.data() + 9 * i) = a.inverse();
-          continue;
-        }
-        L.bcol.push_back(j);
-        L.bval.insert(L.bval.end(), a.data(), a.data() + 9);
-      }
-      L.brow[static_cast<size_t>(i + 1)] = static_cast<int>(L.bcol.size());
+bool SmoothedAggregationAmg::factor() {
+  bool ok = true;
+  for (size_t l = 0; l + 1 < levels_.size(); ++l) ok = ok && invert_diagonal(levels_[l]);
+  // the coarsest level: a dense Cholesky factor L Lᵀ by plain loops
+  Level& K = levels_.back();
+  const Eigen::Index nc = 3 * static_cast<Eigen::Index>(K.A.n);
+  K.x.resize(static_cast<size_t>(nc)), K.b.resize(static_cast<size_t>(nc)), K.res.resize(static_cast<size_t>(nc));
+  coarse_.setZero(nc, nc);
+  for (int I = 0; I < K.A.n; ++I)
+    for (int k = K.A.row[static_cast<size_t>(I)]; k < K.A.row[static_cast<size_t>(I + 1)]; ++k)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          coarse_(3 * I + r, 3 * K.A.col[static_cast<size_t>(k)] + c) = K.A.val[9 * static_cast<size_t>(k) + 3 * r + c];
+  double* a = coarse_.data();  // column-major; the factor in the lower triangle
+  for (Eigen::Index j = 0; j < nc && ok; ++j) {
+    double d = a[j + nc * j];
+    for (Eigen::Index k = 0; k < j; ++k) d -= a[j + nc * k] * a[j + nc * k];
+    if (!(d > 0)) {
+      ok = false;
+      break;
     }
+    d = std::sqrt(d);
+    a[j + nc * j] = d;
+    for (Eigen::Index i = j + 1; i < nc; ++i) {
+      double s = a[i + nc * j];
+      for (Eigen::Index k = 0; k < j; ++k) s -= a[i + nc * k] * a[j + nc * k];
+      a[i + nc * j] = s / d;
+    }
+  }
+  ready_ = ok;
+  return ready_;
 }
 
 double SmoothedAggregationAmg::operator_complexity() const {
   double s = 0;
-  for (const Level& L : levels_) s += double(L.A.nonZeros());
-  return levels_.empty() ? 0.0 : s / double(levels_[0].A.nonZeros());
+  for (const Level& L : levels_) s += double(L.A.col.size());
+  return levels_.empty() ? 0.0 : s / double(levels_[0].A.col.size());
 }
 
 void SmoothedAggregationAmg::cycle(size_t l) const {
   const Level& L = levels_[l];
-  Eigen::VectorXd& x = L.x;
-  const Eigen::VectorXd& b = L.b;
+  double* xx = L.x.data();
+  const double* bb = L.b.data();
   if (l + 1 == levels_.size()) {
     const Eigen::Index nc = coarse_.rows();
     const double* a = coarse_.data();
-    x = b;
-    double* y = x.data();
     for (Eigen::Index i = 0; i < nc; ++i) {  // L y = b
-      double s = y[i];
-      for (Eigen::Index k = 0; k < i; ++k) s -= a[i + nc * k] * y[k];
-      y[i] = s / a[i + nc * i];
+      double s = bb[i];
+      for (Eigen::Index k = 0; k < i; ++k) s -= a[i + nc * k] * xx[k];
+      xx[i] = s / a[i + nc * i];
     }
     for (Eigen::Index i = nc - 1; i >= 0; --i) {  // Lᵀ x = y
-      double s = y[i];
-      for (Eigen::Index k = i + 1; k < nc; ++k) s -= a[k + nc * i] * y[k];
-      y[i] = s / a[i + nc * i];
+      double s = xx[i];
+      for (Eigen::Index k = i + 1; k < nc; ++k) s -= a[k + nc * i] * xx[k];
+      xx[i] = s / a[i + nc * i];
     }
     return;
   }
-  double* xx = x.data();
-  const double* bb = b.data();
   double* rr = L.res.data();
-  if (!L.brow.empty()) {
-    // 3x3 blocks: block Gauss–Seidel. The forward sweep from zero sees only the blocks left of
-    // the diagonal, and leaves the residual −Σ_{j>i} A_ij x_j, taken in a second pass.
-    const int nb = static_cast<int>(L.brow.size()) - 1;
-    const int* br = L.brow.data();
-    const int* bc = L.bcol.data();
-    const double* bv = L.bval.data();
-    const double* di = L.dinv.data();
-    for (int i = 0; i < nb; ++i) {
-      double s0 = bb[3 * i], s1 = bb[3 * i + 1], s2 = bb[3 * i + 2];
-      for (int k = br[i]; k < br[i + 1]; ++k) {
-        const int j = bc[k];
-        if (j > i) break;  // columns sorted; x_j = 0 beyond i
-        const double* a = bv + 9 * k;
-        const double* xj = xx + 3 * j;
-        s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
-        s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
-        s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
-      }
-      const double* d = di + 9 * i;
-      xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
-      xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
-      xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
+  const int nb = L.A.n;
+  const int* br = L.A.row.data();
+  const int* bc = L.A.col.data();
+  const double* bv = L.A.val.data();
+  const double* di = L.dinv.data();
+  // The forward sweep from zero sees only the blocks left of the diagonal, and leaves the
+  // residual −Σ_{j>i} A_ij x_j, taken in a second pass.
+  for (int i = 0; i < nb; ++i) {
+    double s0 = bb[3 * i], s1 = bb[3 * i + 1], s2 = bb[3 * i + 2];
+    for (int k = br[i]; k < br[i + 1]; ++k) {
+      const int j = bc[k];
+      if (j >= i) break;  // columns sorted; x_j = 0 from i on
+      const double* a = bv + 9 * k;
+      const double* xj = xx + 3 * j;
+      s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
+      s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
+      s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
     }
-    for (int i = 0; i < nb; ++i) {
-      double s0 = 0, s1 = 0, s2 = 0;
-      for (int k = br[i]; k < br[i + 1]; ++k) {
-        const int j = bc[k];
-        if (j <= i) continue;
-        const double* a = bv + 9 * k;
-        const double* xj = xx + 3 * j;
-        s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
-        s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
-        s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
-      }
-      rr[3 * i] = s0, rr[3 * i + 1] = s1, rr[3 * i + 2] = s2;
-    }
-    const Level& C = levels_[l + 1];
-    times<false>(L.R, rr, C.b.data());
-    cycle(l + 1);
-    times<true>(L.P, C.x.data(), xx);
-    for (int i = nb - 1; i >= 0; --i) {  // backward block Gauss–Seidel
-      double s0 = bb[3 * i], s1 = bb[3 * i + 1], s2 = bb[3 * i + 2];
-      for (int k = br[i]; k < br[i + 1]; ++k) {
-        const double* a = bv + 9 * k;
-        const double* xj = xx + 3 * bc[k];
-        s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
-        s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
-        s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
-      }
-      const double* d = di + 9 * i;
-      xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
-      xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
-      xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
-    }
-    return;
+    const double* d = di + 9 * i;
+    xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
+    xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
+    xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
   }
-  const int nr = static_cast<int>(L.A.rows());
-  const int* outer = L.A.outerIndexPtr();
-  const int* inner = L.A.innerIndexPtr();
-  const double* val = L.A.valuePtr();
-  const double* id = L.inv_diag.data();
-  // forward Gauss–Seidel from zero, the residual, the coarse correction, backward Gauss–Seidel
-  x.setZero();
-  for (int q = 0; q < nr; ++q) {
-    double s = bb[q];
-    for (int k = outer[q]; k < outer[q + 1]; ++k) s -= val[k] * xx[inner[k]];
-    xx[q] += s * id[q];
-  }
-  for (int q = 0; q < nr; ++q) {
-    double s = bb[q];
-    for (int k = outer[q]; k < outer[q + 1]; ++k) s -= val[k] * xx[inner[k]];
-    rr[q] = s;
+  for (int i = 0; i < nb; ++i) {
+    double s0 = 0, s1 = 0, s2 = 0;
+    for (int k = br[i + 1] - 1; k >= br[i]; --k) {
+      const int j = bc[k];
+      if (j <= i) break;
+      const double* a = bv + 9 * k;
+      const double* xj = xx + 3 * j;
+      s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
+      s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
+      s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+    }
+    rr[3 * i] = s0, rr[3 * i + 1] = s1, rr[3 * i + 2] = s2;
   }
   const Level& C = levels_[l + 1];
-  times<false>(L.R, rr, C.b.data());
+  times3<false>(L.rrow, L.rcol, L.rval, rr, C.b.data());
   cycle(l + 1);
-  times<true>(L.P, C.x.data(), xx);
-  for (int q = nr - 1; q >= 0; --q) {
-    double s = bb[q];
-    for (int k = outer[q]; k < outer[q + 1]; ++k) s -= val[k] * xx[inner[k]];
-    xx[q] += s * id[q];
+  times3<true>(L.prow, L.pcol, L.pval, C.x.data(), xx);
+  for (int i = nb - 1; i >= 0; --i) {  // backward block Gauss–Seidel
+    double s0 = bb[3 * i], s1 = bb[3 * i + 1], s2 = bb[3 * i + 2];
+    for (int k = br[i]; k < br[i + 1]; ++k) {
+      const int j = bc[k];
+      if (j == i) continue;
+      const double* a = bv + 9 * k;
+      const double* xj = xx + 3 * j;
+      s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
+      s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
+      s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+    }
+    const double* d = di + 9 * i;
+    xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
+    xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
+    xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
   }
 }
 
 void SmoothedAggregationAmg::apply(const double* r, double* z) const {
   const Level& L = levels_[0];
-  L.b = Eigen::Map<const Eigen::VectorXd>(r, L.A.rows());
+  std::copy(r, r + 3 * L.A.n, L.b.begin());
   cycle(0);
-  Eigen::Map<Eigen::VectorXd>(z, L.A.rows()) = L.x;
+  std::copy(L.x.begin(), L.x.end(), z);
 }
 
 }  // namespace balloon::detail
