@@ -245,6 +245,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
       close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
     if (close && (!amg_active_ || amg_.ready())) return;
   }
+  amg_suspended_ = false;  // (a full linearisation under Jacobi: multigrid from the next)
   min_rest_ = rest.minCoeff();
   Xl_ = X;
   u_.resize(m, 3);
@@ -343,9 +344,12 @@ void ImplicitObjective::choose_preconditioner() {
     want = amg_chosen_;  // see begin_step
   }
   // Negative curvature met under multigrid (a slack or buckling state): block Jacobi for the
-  // rest of the step. CG stops there and Newton takes the iterate so far, which with multigrid
-  // was a short step, repeated while the chord linearisation was kept (heart_foil.obj stalled at
-  // step 33 so); block Jacobi's longer iterates got past.
+  // next Newton iteration, then multigrid again. CG stops there and Newton takes the iterate so
+  // far, which with multigrid was a short step, again and again (heart_foil.obj stalled at
+  // Newton's 50 iterations at step 33 so); block Jacobi's longer iterate gets past. (Jacobi for
+  // the rest of the step instead: as robust on the bench's meshes at dt 1 and 2 ms, but
+  // fertility.off diverged at dt 4 ms, as it does with Jacobi alone, and 2-4x the CG products
+  // on fertility and heart_foil.)
   if (amg_suspended_) want = false;
   ++step_linearizations_;
   if (!amg_active_) ++linearizations_;

@@ -26,19 +26,20 @@
 /// envelope adds its element kernel (membrane.hpp) to the face pass of the gradient, and the
 /// projected 9 by 9 block of every triangle, cached by linearize, to the Hessian product (its
 /// springs have k = 0, so the edges carry the damping only). Edges and faces
-/// run in two fixed halves, on two threads when asked. The preconditioner is block Jacobi (3×3 per
-/// vertex) or smoothed-aggregation multigrid (multigrid.hpp) built from the assembled matrix:
-/// mass/h², the springs with compressed springs' lateral stiffness clamped to 0 (as block
-/// Jacobi's), edge damping and the gas's rank-one term on the diagonal blocks only (the gas's
-/// geometric stiffness is left out: the matrix stays positive definite). Its aggregates and prolongators are kept for the mesh and h, its
-/// Galerkin products refreshed at every fourth full linearisation (chord steps keep it all).
-/// Automatic (the default): block Jacobi for the first step on a mesh, then multigrid for
-/// good on a spring envelope of at least 256 vertices where it took more than 15
-/// preconditioner applications per Newton iteration; under multigrid a step that meets negative
-/// curvature (pᵀ H p ≤ 0 in a Hessian product) finishes with block Jacobi. The choice is made
-/// from counts, so it does not depend on load, and the preconditioner runs on one thread, so a
-/// step's result does not depend on the thread count. (A coarse correction on the translation was tried for air damping and drag and dropped:
-/// once the step starts from the centre of mass's exact step, it changed no CG count on the default
+/// run in two fixed halves, on two threads when asked. The preconditioner is block Jacobi (3×3
+/// per vertex) or smoothed-aggregation multigrid (multigrid.hpp) built from the assembled
+/// matrix: mass/h², the springs with compressed springs' lateral stiffness clamped to 0 (as
+/// block Jacobi's), edge damping and the gas's rank-one term on the diagonal blocks only (the
+/// gas's geometric stiffness is left out, so the matrix stays positive definite). Its aggregates
+/// and prolongators are kept for the mesh and h, its Galerkin products refreshed at every fourth
+/// full linearisation (chord steps keep it all). Automatic (the default): block Jacobi for the
+/// first step on a mesh, then multigrid for good on a spring envelope of at least 256 vertices
+/// where that step took more than 15 preconditioner applications per Newton iteration; under
+/// multigrid, the Newton iteration after one that met negative curvature (pᵀ H p ≤ 0 in a
+/// Hessian product) runs block Jacobi. The choice is made from counts, so it does not depend on
+/// load, and the preconditioner runs on one thread, so a step's result does not depend on the
+/// thread count. (A coarse correction on the translation was tried for air damping and drag and
+/// dropped: once the step starts from the centre of mass's exact step, it changed no CG count on the default
 /// scene and three of 86 on a drag-dominated one, for a pass per CG iteration.)
 
 #include <Eigen/Core>
@@ -154,9 +155,6 @@ class ImplicitObjective final : public Objective {
   // steps on this mesh, Newton iterations in the current step
   long linearizations_ = 0, preconditioner_calls_ = 0, steps_ = 0, step_linearizations_ = 0;
   bool amg_chosen_ = false, amg_suspended_ = false;
-  bool negative_curvature_ = false;
-  const double* last_g_ = nullptr;  // the last gradient()'s G
-  double chord_g2_ = 0;             // max_i |G_i|² at the last linearize()  // met since the last full linearisation, on a multigrid mesh
   const EnvelopeModel* counted_env_ = nullptr;
   Eigen::Index counted_vertices_ = -1;
   double amg_h_ = 0;
