@@ -1,9 +1,11 @@
 // The implicit step's multigrid preconditioner (src/physics/multigrid.hpp) on an irregular mesh
 // (an icosphere whose top cap is split again and again at face centroids: skinny triangles,
-// small area-lumped masses, degree up to 12): its assembled matrix against the objective's
+// small area-lumped masses, high-degree vertices): its assembled matrix against the objective's
 // Hessian products, its CG solve against a dense direct solve of the Hessian built from those
 // products, the symmetry and positivity of the V-cycle, the CG count against block Jacobi's, and
-// the Newton step's independence from the thread count.
+// the Newton step's independence from the thread count; and the automatic choice (multigrid after
+// the first step here: 24 preconditioner applications per Newton iteration; block Jacobi kept on
+// an icosphere: 6).
 #include <Eigen/Cholesky>
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -256,4 +258,38 @@ TEST_CASE("Multigrid: the Newton step is the same on one thread and on two",
   }
   CHECK(cg[0] == cg[1]);
   CHECK((X[0].array() == X[1].array()).all());
+}
+
+TEST_CASE("Multigrid: the automatic choice takes it after the first step on the irregular mesh, "
+          "not on an icosphere",
+          "[physics][implicit][multigrid]") {
+  const bool irregular = GENERATE(true, false);
+  INFO((irregular ? "cap-split icosphere" : "icosphere level 3"));
+  Setup s = stretched(13);
+  if (!irregular) {
+    // the same state on a regular mesh of about as many vertices
+    Material springs;
+    s.env = make_envelope(icosphere(3, 0.15), 0.004, springs);
+    s.xn = 1.2 * s.env.rest.V();
+    s.mass = s.env.mass + s.gas.mass() * s.env.weight;
+    s.xt = s.xn;
+  }
+  ImplicitObjective f;  // Automatic
+  bool active[3] = {false, false, false};
+  Vertices xn = s.xn;
+  for (int step = 0; step < 3; ++step) {
+    const Vertices xt = xn;  // at rest: x̃ = x_n
+    f.begin_step(s.env, &s.gas, s.p_amb, xn, xt, s.mass, s.h, s.c_edge, nullptr, 1);
+    Vertices X = xt;
+    NewtonOptions o;
+    o.gradient_tolerance = 1e-7;
+    const NewtonResult r = minimize_newton(f, X, o);
+    REQUIRE(r.converged);
+    INFO("step " << step << ": " << r.iterations << " Newton, " << r.cg_iterations << " CG");
+    active[step] = f.multigrid_active();
+    xn = X;
+  }
+  CHECK_FALSE(active[0]);
+  CHECK(active[1] == irregular);
+  CHECK(active[2] == irregular);
 }
