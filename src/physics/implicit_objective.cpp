@@ -27,6 +27,29 @@ void ImplicitObjective::begin_step(const EnvelopeModel& env, const Gas* gas, dou
   if (env_ != &env || (gas_ == nullptr) != (gas == nullptr) || Xl_.rows() != x_n.rows() ||
       lateral_.size() != env.rest.edges().rows() || h != h_)
     Xl_.resize(0, 3);
+  if (counted_env_ != &env || counted_vertices_ != x_n.rows()) {
+    // a new mesh: the automatic choice is made afresh, the multigrid's pattern built again
+    counted_env_ = &env;
+    counted_vertices_ = x_n.rows();
+    linearizations_ = preconditioner_calls_ = steps_ = step_linearizations_ = 0;
+    amg_active_ = amg_built_ = amg_chosen_ = false;
+    amg_edge_pos_.clear();
+    amg_diag_pos_.clear();
+  }
+  if (amg_built_ && amg_h_ != h) amg_built_ = false;  // new masses over h²: new aggregates
+  // The automatic rule, from counts (not times, so that it does not depend on the machine's
+  // load): block Jacobi for the first kSteps steps on a mesh; then multigrid for good where
+  // it took more than kProducts preconditioner applications per Newton iteration (the
+  // icosphere and a UV sphere take 7-9 on the first step, the irregular meshes 35-95), on a mesh
+  // of at least kVertices vertices (below, the hierarchy is one dense factor and Jacobi is
+  // cheaper).
+  constexpr long kSteps = 1, kProducts = 15;
+  constexpr Eigen::Index kVertices = 256;
+  if (mode_ == ImplicitPreconditioner::Automatic && !amg_chosen_ && steps_ == kSteps && !env.membrane)
+    amg_chosen_ = x_n.rows() >= kVertices && preconditioner_calls_ > kProducts * linearizations_;
+  ++steps_;
+  step_linearizations_ = 0;
+  amg_suspended_ = false;
   env_ = &env;
   threads_ = threads;
   gas_ = gas;
@@ -210,6 +233,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // The drag's rank-three term depends on the mean velocity, which a common translation
   // changes: it is linearised afresh every time (one pass over the vertices).
   if (kd_ > 0) u_lin_ = drag_velocity(X);
+  choose_preconditioner();
   // Chord step: keep the last linearisation (directions, lateral stiffness, preconditioner)
   // while no coordinate has moved more than 1e-3 of the shortest rest edge since it was taken,
   // apart from a common translation (which changes none of it: it all depends on differences
@@ -227,14 +251,17 @@ void ImplicitObjective::linearize(const Vertices& X) {
     bool close = true;
     for (Eigen::Index q = 0; q < 3 * n && close; ++q)
       close = std::abs(x[q] - xl[q] - shift[q % 3]) <= limit;
-    if (close) return;
+    if (close && (!amg_active_ || amg_.ready())) return;
   }
+  amg_suspended_ = false;  // (a full linearisation under Jacobi: multigrid from the next)
   min_rest_ = rest.minCoeff();
   Xl_ = X;
   u_.resize(m, 3);
   lateral_.resize(m);
   along_.resize(m);
   blocks_.setZero(n, 9);
+  const bool assemble = amg_active_;
+  if (assemble) edge_blocks_.resize(m, 9);
   const int* ed = E.data();
   const double* x = X.data();
   const double* kk = env_->stiffness.data();
@@ -263,6 +290,8 @@ void ImplicitObjective::linearize(const Vertices& X) {
       blk[9 * i + q] += B[q];
       blk[9 * j + q] += B[q];
     }
+    if (assemble)
+      for (int q = 0; q < 9; ++q) edge_blocks_(e, q) = B[q];
   }
   if (env_->membrane) {
     // each triangle's projected block (computed in parallel), and its corners' diagonal blocks
@@ -298,6 +327,101 @@ void ImplicitObjective::linearize(const Vertices& X) {
     if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));  // dp/dV < 0: adds
     Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inverse_blocks_.row(i).data()) =
         B.inverse();
+  }
+  if (assemble) {
+    assemble_multigrid_matrix();
+    // The Galerkin products (most of a refresh's cost) every kProductsEvery-th linearisation;
+    // in between the coarse levels keep the older ones and only the smoother takes the new
+    // matrix (bear.obj: 9.3 against 10.8 ms a step over 50 steps, the same CG count).
+    constexpr long kProductsEvery = 4;
+    const bool products = ++amg_since_products_ >= kProductsEvery;
+    if (products || !amg_built_) amg_since_products_ = 0;
+    const bool ok = amg_built_ ? amg_.refresh(amg_matrix_, products) : amg_.setup(amg_matrix_);
+    amg_built_ = ok;
+    amg_h_ = h_;
+  }
+}
+
+void ImplicitObjective::choose_preconditioner() {
+  bool want = false;
+  if (env_->membrane) {
+    want = false;  // the assembled matrix has no membrane blocks: Jacobi only
+  } else if (mode_ == ImplicitPreconditioner::Multigrid) {
+    want = true;
+  } else if (mode_ == ImplicitPreconditioner::Automatic) {
+    want = amg_chosen_;  // see begin_step
+  }
+  // Negative curvature met under multigrid (a slack or buckling state): block Jacobi for the
+  // next Newton iteration, then multigrid again. CG stops there and Newton takes the iterate so
+  // far, which with multigrid was a short step, again and again (heart_foil.obj stalled at
+  // Newton's 50 iterations at step 33 so); block Jacobi's longer iterate gets past. (Jacobi for
+  // the rest of the step instead: as robust on the bench's meshes at dt 1 and 2 ms, but
+  // fertility.off diverged at dt 4 ms, as it does with Jacobi alone, and 2-4x the CG products
+  // on fertility and heart_foil.)
+  if (amg_suspended_) want = false;
+  ++step_linearizations_;
+  if (!amg_active_) ++linearizations_;
+  if (want != amg_active_) Xl_.resize(0, 3);  // a full linearisation builds (or drops) it
+  amg_active_ = want;
+}
+
+void ImplicitObjective::assemble_multigrid_matrix() {
+  const Edges& E = env_->rest.edges();
+  const Eigen::Index n = blocks_.rows(), m = E.rows();
+  const int* ed = E.data();
+  if (amg_diag_pos_.size() != static_cast<size_t>(3 * n)) {
+    // the pattern: every vertex's diagonal block and every edge's two blocks
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(static_cast<size_t>(9 * (n + 2 * m)));
+    auto block = [&t](int a, int b) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) t.emplace_back(3 * a + r, 3 * b + c, 0.0);
+    };
+    for (int i = 0; i < n; ++i) block(i, i);
+    for (Eigen::Index e = 0; e < m; ++e) {
+      block(ed[2 * e], ed[2 * e + 1]);
+      block(ed[2 * e + 1], ed[2 * e]);
+    }
+    amg_matrix_.resize(3 * n, 3 * n);
+    amg_matrix_.setFromTriplets(t.begin(), t.end());
+    amg_matrix_.makeCompressed();
+    const int* outer = amg_matrix_.outerIndexPtr();
+    const int* inner = amg_matrix_.innerIndexPtr();
+    auto where = [&](int row, int col) {
+      return static_cast<int>(std::lower_bound(inner + outer[row], inner + outer[row + 1], col) - inner);
+    };
+    amg_diag_pos_.resize(static_cast<size_t>(3 * n));
+    for (int i = 0; i < n; ++i)
+      for (int r = 0; r < 3; ++r) amg_diag_pos_[static_cast<size_t>(3 * i + r)] = where(3 * i + r, 3 * i);
+    amg_edge_pos_.resize(static_cast<size_t>(6 * m));
+    for (Eigen::Index e = 0; e < m; ++e) {
+      const int i = ed[2 * e], j = ed[2 * e + 1];
+      for (int r = 0; r < 3; ++r) {
+        amg_edge_pos_[static_cast<size_t>(6 * e + r)] = where(3 * i + r, 3 * j);
+        amg_edge_pos_[static_cast<size_t>(6 * e + 3 + r)] = where(3 * j + r, 3 * i);
+      }
+    }
+  }
+  double* val = amg_matrix_.valuePtr();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Matrix3d B =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(blocks_.row(i).data());
+    B.diagonal().array() += mass_diag_(i);
+    if (gas_) B -= dp_dv_ * (grad_lin_.row(i).transpose() * grad_lin_.row(i));
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) val[amg_diag_pos_[static_cast<size_t>(3 * i + r)] + c] = B(r, c);
+  }
+  // (the gas's geometric stiffness −(p − p_amb) ∇²V is left out: without the rank-one term's
+  // off-diagonal part, which the assembled matrix cannot hold sparsely, it made the matrix
+  // indefinite along the inflation mode at a high fill, and keeping it changed no CG count on
+  // bear, quadknot, spot or torus)
+  for (Eigen::Index e = 0; e < m; ++e) {
+    const double* B = edge_blocks_.row(e).data();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        val[amg_edge_pos_[static_cast<size_t>(6 * e + r)] + c] = -B[3 * r + c];
+        val[amg_edge_pos_[static_cast<size_t>(6 * e + 3 + r)] + c] = -B[3 * r + c];
+      }
   }
 }
 
@@ -359,6 +483,18 @@ void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
   const double* mh2 = mass_diag_.data();  // m/h² (+ c_air m / h)
   const double* s1 = part_[1].data();
   double* o = out.data();
+  struct Curvature {  // under multigrid, Pᵀ H P ≤ 0 suspends it for the rest of the step
+    ImplicitObjective& f;
+    const double* p;
+    const double* o;
+    Eigen::Index size;
+    ~Curvature() {
+      if (!f.amg_active_) return;
+      double c = 0;
+      for (Eigen::Index q = 0; q < size; ++q) c += p[q] * o[q];
+      if (!(c > 0)) f.amg_suspended_ = true;
+    }
+  } curvature{*this, p, o, 3 * n};
   if (!drag) {
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {
@@ -387,6 +523,11 @@ Eigen::VectorXd ImplicitObjective::hessian_diagonal() {
 void ImplicitObjective::precondition(const Vertices& r, Vertices& z) {
   const Eigen::Index n = r.rows();
   z.resize(n, 3);
+  if (amg_active_ && amg_.ready()) {
+    amg_.apply(r.data(), z.data());
+    return;
+  }
+  ++preconditioner_calls_;
   const double* rr = r.data();
   const double* b = inverse_blocks_.data();
   double* zz = z.data();

@@ -26,9 +26,20 @@
 /// envelope adds its element kernel (membrane.hpp) to the face pass of the gradient, and the
 /// projected 9 by 9 block of every triangle, cached by linearize, to the Hessian product (its
 /// springs have k = 0, so the edges carry the damping only). Edges and faces
-/// run in two fixed halves, on two threads when asked. The preconditioner is block Jacobi (3×3 per
-/// vertex). (A coarse correction on the translation was tried for air damping and drag and dropped:
-/// once the step starts from the centre of mass's exact step, it changed no CG count on the default
+/// run in two fixed halves, on two threads when asked. The preconditioner is block Jacobi (3×3
+/// per vertex) or smoothed-aggregation multigrid (multigrid.hpp) built from the assembled
+/// matrix: mass/h², the springs with compressed springs' lateral stiffness clamped to 0 (as
+/// block Jacobi's), edge damping and the gas's rank-one term on the diagonal blocks only (the
+/// gas's geometric stiffness is left out, so the matrix stays positive definite). Its aggregates
+/// and prolongators are kept for the mesh and h, its Galerkin products refreshed at every fourth
+/// full linearisation (chord steps keep it all). Automatic (the default): block Jacobi for the
+/// first step on a mesh, then multigrid for good on a spring envelope of at least 256 vertices
+/// where that step took more than 15 preconditioner applications per Newton iteration; under
+/// multigrid, the Newton iteration after one that met negative curvature (pᵀ H p ≤ 0 in a
+/// Hessian product) runs block Jacobi. The choice is made from counts, so it does not depend on
+/// load, and the preconditioner runs on one thread, so a step's result does not depend on the
+/// thread count. (A coarse correction on the translation was tried for air damping and drag and
+/// dropped: once the step starts from the centre of mass's exact step, it changed no CG count on the default
 /// scene and three of 86 on a drag-dominated one, for a pass per CG iteration.)
 
 #include <Eigen/Core>
@@ -36,12 +47,20 @@
 
 #include "balloon/physics/envelope.hpp"
 #include "physics/membrane_pass.hpp"
+#include "physics/multigrid.hpp"
 #include "balloon/physics/gas.hpp"
 #include "balloon/physics/newton.hpp"
 
 namespace balloon {
 
 /// The velocity-dependent forces of the step, as dissipation potentials of the new velocity.
+/// The preconditioner of the CG solves (see the file's note).
+enum class ImplicitPreconditioner {
+  Automatic,    ///< block Jacobi, switched to multigrid for good where Jacobi needs many products
+  BlockJacobi,  ///< always block Jacobi
+  Multigrid,    ///< always smoothed-aggregation multigrid (block Jacobi for a membrane)
+};
+
 struct ImplicitDissipation {
   double air = 0;                                  ///< c_air, 1/s
   double drag = 0;                                 ///< k_d = C_d ρ_air A⊥, kg/m (0: no drag)
@@ -69,6 +88,17 @@ class ImplicitObjective final : public Objective {
       override;  // not used by Newton: precondition() is block Jacobi
   bool has_preconditioner() const override { return true; }
   void precondition(const Vertices& r, Vertices& z) override;
+
+  /// Chooses the preconditioner (Automatic by default); takes effect at the next linearize().
+  void set_preconditioner(ImplicitPreconditioner p) { mode_ = p; }
+  /// True when precondition() runs the multigrid V-cycle (else block Jacobi).
+  bool multigrid_active() const { return amg_active_ && amg_.ready(); }
+  /// The matrix the multigrid is built from at the last linearisation (3#V by 3#V, row-major
+  /// unknowns): the Hessian with compressed springs' lateral stiffness clamped to 0, without the
+  /// gas's geometric stiffness, and with its rank-one term on the diagonal blocks only. Empty
+  /// unless multigrid has been active.
+  const detail::SparseRows& multigrid_matrix() const { return amg_matrix_; }
+  const detail::SmoothedAggregationAmg& multigrid() const { return amg_; }
 
   /// True when the last gradient() was taken at X's storage: its edge lengths (#E) and, with
   /// gas, enclosed volume then belong to X (Newton's last evaluation is at the point it returns).
@@ -113,6 +143,24 @@ class ImplicitObjective final : public Objective {
   double volume_ = 0;
   bool have_volume_ = false;
   std::vector<TriangleHessian> face_hessians_;  // membranes: #F projected blocks at Xl_
+  // multigrid: the assembled matrix (pattern fixed per mesh), where each edge's two off-diagonal
+  // blocks and each vertex's diagonal block start in its rows, the edges' 3x3 blocks
+  void assemble_multigrid_matrix();
+  void choose_preconditioner();
+  ImplicitPreconditioner mode_ = ImplicitPreconditioner::Automatic;
+  detail::SparseRows amg_matrix_;
+  std::vector<int> amg_edge_pos_, amg_diag_pos_;  // #E x 6 (3 rows of (i,j), 3 of (j,i)), 3#V
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> edge_blocks_;
+  detail::SmoothedAggregationAmg amg_;
+  bool amg_active_ = false, amg_built_ = false;
+  // for the automatic choice: Newton iterations and preconditioner applications under Jacobi,
+  // steps on this mesh, Newton iterations in the current step
+  long linearizations_ = 0, preconditioner_calls_ = 0, steps_ = 0, step_linearizations_ = 0;
+  bool amg_chosen_ = false, amg_suspended_ = false;
+  const EnvelopeModel* counted_env_ = nullptr;
+  Eigen::Index counted_vertices_ = -1;
+  double amg_h_ = 0;
+  long amg_since_products_ = 0;
   MembraneSurvey membrane_survey_;
 };
 
