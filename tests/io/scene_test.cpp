@@ -456,36 +456,42 @@ TEST_CASE("Every scene in scenes/ runs its first steps", "[scene][runner]") {
   CHECK(scenes >= 10);
 }
 
-TEST_CASE("An implicit step whose Newton solve fails at h is taken as two steps of h/2: the heart foil at its dt", "[scene][runner][implicit]") {
-  // The foil, filled to 400 Pa in a side wind, starts to unfold at its second step, and Newton
-  // does not converge from x~ within 50 iterations at h = 2 ms. That step must be two steps of
-  // h/2 from the same state: the same as a run at dt = h/2 started from the state after step 1.
+TEST_CASE("An implicit step whose Newton solve fails at h is taken as two steps of h/2: the heart foil at 6 ms", "[scene][runner][implicit]") {
+  // The foil, filled to 400 Pa in a side wind, unfolds in its first steps; at h = 6 ms Newton
+  // does not converge from x~ within 50 iterations in one of them (at the scene's own 2 ms it
+  // did in its second step under block Jacobi; the multigrid preconditioner now gets through).
+  // That step must be two steps of h/2 from the same state: the same as a run at dt = h/2
+  // started from the state before it.
   Scene s = load_scene(std::string(BALLOON_SOURCE_DIR) + "/scenes/heart_foil.json");
   s.drag_area = "sphere";  // no drag-area cache whose history differs between the two routes
   // The unfolding foil is soft: at the default Newton tolerance (1e-9 of a force scale each run
   // takes at its own start) two solves of the same step end up to 5e-5 m apart, a sixth of the
   // step's motion; at 1e-10 they agree to 2e-9 m.
   s.solver.implicit_tolerance = 1e-10;
+  s.solver.dt = 0.006;
   Simulation a = make_scene_simulation(s);
-  a.step();
-  REQUIRE(a.implicit_halved_steps() == 0);
-  const Vertices X1 = a.positions(), V1 = a.velocities();
-  a.step();
-  REQUIRE(a.implicit_halved_steps() == 1);
-  CHECK(a.time() == Approx(2 * s.solver.dt).epsilon(1e-12));
+  Vertices X0, V0;
+  int k = 0;
+  for (; k < 8 && a.implicit_halved_steps() == 0; ++k) {
+    X0 = a.positions();
+    V0 = a.velocities();
+    a.step();
+  }
+  INFO("the retried step: step " << k);
+  REQUIRE(a.implicit_halved_steps() == 1);  // one failure, and its halves went through
+  CHECK(a.time() == Approx(k * s.solver.dt).epsilon(1e-12));
   Scene half = s;
   half.solver.dt = s.solver.dt / 2;
   Simulation b = make_scene_simulation(half);
-  b.set_state(X1, V1);
+  b.set_state(X0, V0);
   b.step();
   b.step();
   CHECK(b.implicit_halved_steps() == 0);
   const double apart = (a.positions() - b.positions()).rowwise().norm().maxCoeff();
-  const double moved = (a.positions() - X1).rowwise().norm().maxCoeff();
+  const double moved = (a.positions() - X0).rowwise().norm().maxCoeff();
   INFO("largest vertex distance between the routes " << apart << " m; the step moved a vertex up to " << moved << " m");
   CHECK(apart <= 1e-4 * moved);
-  // and the run goes on (it used to stop here): 0.05 s, the foil unfolding
-  for (int k = 2; k < 25; ++k) a.step();
-  CHECK(a.time() == Approx(0.05).epsilon(1e-9));
+  // and the run goes on: 0.06 s, the foil unfolding
+  while (a.time() < 0.06 - 1e-9) a.step();
   CHECK(a.diagnostics().volume > 0);
 }
