@@ -308,8 +308,8 @@ Scene choose_model(const Scene& scene, double tol, ModelChoice* out) {
   const double C = std::max(error0 / dt0, 1e-12);
 
   // 3b. The mesh and dt together. The three errors add (at worst), so the tolerance need not be
-  // split in equal thirds: with the drag's own error e_d (what the chosen method misses at rest;
-  // the silhouette's accuracy), every mesh offered (icosphere levels 2..6, or 0..2 more midpoint
+  // split in equal thirds: with the drag's own error e_d (what the chosen method missed along the
+  // pilot, above; the silhouette's accuracy), every mesh offered (icosphere levels 2..6, or 0..2 more midpoint
   // subdivisions, which keep the surface and so e_d) leaves tol − e_mesh − e_d for the time,
   // dt = that / C (at most dt0), and the predicted work is its vertices / dt: the least work is
   // chosen. (Equal thirds chose level 3 at dt 8 ms for the default scene at 5%, 8.8x the work of

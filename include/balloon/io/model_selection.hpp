@@ -14,9 +14,11 @@
 ///    subdivision). That is a model, not a measurement: for the bear it predicts 2.0e−3; an
 ///    interim pilot pair of 0.1 s runs with and without one more subdivision measured 1.0e−3,
 ///    but cost 20 s of selection, so it was dropped;
-///  - drag area: the equal-volume sphere where it is within tol/3 of the silhouette at rest along
-///    the axes and a diagonal, else the face projection where that is (a convex envelope), else
-///    the silhouette cast for an accuracy of tol/3;
+///  - drag area: the equal-volume sphere where it is within tol/3 of the silhouette along the
+///    coarse pilot's flow (about 20 samples, each error weighted by the sample's drag |u|² A
+///    against the largest; at rest along the axes and a diagonal where the pilot saw no flow),
+///    else the face projection where that is (a convex envelope), else the silhouette cast for
+///    an accuracy of tol/3;
 ///  - time: implicit Euler is first order, so its error is C·dt. C is measured on the scene
 ///    itself: a pilot runs the scene (at icosphere level 2 for an icosphere: the study shows the
 ///    trajectory error of implicit Euler does not depend on the level; the imported mesh itself
