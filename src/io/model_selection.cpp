@@ -83,7 +83,7 @@ std::vector<SeriesSample> sample_run(const Scene& scene, const EnvelopeModel& en
     work->cg = sim.implicit_cg_iterations();
     const double substeps = static_cast<double>(work->steps) * scene.solver.substeps;
     const double per_vertex = is_implicit(scene.solver.integrator)
-                                  ? 2.0 * substeps + 2.0 * work->newton + static_cast<double>(work->cg)
+                                  ? 2.0 * substeps + 2.0 * static_cast<double>(work->newton) + static_cast<double>(work->cg)
                                   : substeps;
     work->passes = static_cast<double>(work->vertices) * per_vertex;
   }
