@@ -123,6 +123,7 @@ add_library(balloon_physics STATIC
   src/physics/simulation.cpp
   src/physics/explicit_step.cpp
   src/physics/implicit_objective.cpp
+  src/physics/implicit_preconditioner.cpp
   src/physics/multigrid.cpp
   src/physics/implicit_step.cpp
   src/physics/membrane.cpp

@@ -41,6 +41,8 @@
 /// thread count. (A coarse correction on the translation was tried for air damping and drag and
 /// dropped: once the step starts from the centre of mass's exact step, it changed no CG count on the default
 /// scene and three of 86 on a drag-dominated one, for a pass per CG iteration.)
+/// implicit_objective.cpp has the objective, its gradient, linearisation and Hessian product;
+/// implicit_preconditioner.cpp the preconditioners, the choice and the multigrid's matrix.
 
 #include <Eigen/Core>
 #include <vector>

@@ -151,6 +151,20 @@ void times3(const std::vector<int>& row, const std::vector<int>& col, const std:
   }
 }
 
+/// s −= A x for a row-major 3×3 block A and a 3-vector x (the Gauss–Seidel sweeps' inner step).
+inline void subtract_block_times(const double* a, const double* x, double& s0, double& s1, double& s2) {
+  s0 -= a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
+  s1 -= a[3] * x[0] + a[4] * x[1] + a[5] * x[2];
+  s2 -= a[6] * x[0] + a[7] * x[1] + a[8] * x[2];
+}
+
+/// out = D s for a row-major 3×3 block D.
+inline void block_times(const double* d, double s0, double s1, double s2, double* out) {
+  out[0] = d[0] * s0 + d[1] * s1 + d[2] * s2;
+  out[1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
+  out[2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
+}
+
 }  // namespace
 
 bool SmoothedAggregationAmg::setup(const SparseRows& A, const AmgOptions& o) {
@@ -371,27 +385,16 @@ void SmoothedAggregationAmg::cycle(size_t l) const {
     for (int k = br[i]; k < br[i + 1]; ++k) {
       const int j = bc[k];
       if (j >= i) break;  // columns sorted; x_j = 0 from i on
-      const double* a = bv + 9 * k;
-      const double* xj = xx + 3 * j;
-      s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
-      s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
-      s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+      subtract_block_times(bv + 9 * k, xx + 3 * j, s0, s1, s2);
     }
-    const double* d = di + 9 * i;
-    xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
-    xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
-    xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
+    block_times(di + 9 * i, s0, s1, s2, xx + 3 * i);
   }
   for (int i = 0; i < nb; ++i) {
     double s0 = 0, s1 = 0, s2 = 0;
     for (int k = br[i + 1] - 1; k >= br[i]; --k) {
       const int j = bc[k];
       if (j <= i) break;
-      const double* a = bv + 9 * k;
-      const double* xj = xx + 3 * j;
-      s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
-      s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
-      s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+      subtract_block_times(bv + 9 * k, xx + 3 * j, s0, s1, s2);
     }
     rr[3 * i] = s0, rr[3 * i + 1] = s1, rr[3 * i + 2] = s2;
   }
@@ -404,16 +407,9 @@ void SmoothedAggregationAmg::cycle(size_t l) const {
     for (int k = br[i]; k < br[i + 1]; ++k) {
       const int j = bc[k];
       if (j == i) continue;
-      const double* a = bv + 9 * k;
-      const double* xj = xx + 3 * j;
-      s0 -= a[0] * xj[0] + a[1] * xj[1] + a[2] * xj[2];
-      s1 -= a[3] * xj[0] + a[4] * xj[1] + a[5] * xj[2];
-      s2 -= a[6] * xj[0] + a[7] * xj[1] + a[8] * xj[2];
+      subtract_block_times(bv + 9 * k, xx + 3 * j, s0, s1, s2);
     }
-    const double* d = di + 9 * i;
-    xx[3 * i] = d[0] * s0 + d[1] * s1 + d[2] * s2;
-    xx[3 * i + 1] = d[3] * s0 + d[4] * s1 + d[5] * s2;
-    xx[3 * i + 2] = d[6] * s0 + d[7] * s1 + d[8] * s2;
+    block_times(di + 9 * i, s0, s1, s2, xx + 3 * i);
   }
 }
 
