@@ -400,18 +400,6 @@ void ImplicitObjective::hessian_times(const Vertices& P, Vertices& out) {
   const double* mh2 = mass_diag_.data();  // m/h² (+ c_air m / h)
   const double* s1 = part_[1].data();
   double* o = out.data();
-  struct Curvature {  // under multigrid, Pᵀ H P ≤ 0 suspends it for the rest of the step
-    ImplicitObjective& f;
-    const double* p;
-    const double* o;
-    Eigen::Index size;
-    ~Curvature() {
-      if (!f.amg_active_) return;
-      double c = 0;
-      for (Eigen::Index q = 0; q < size; ++q) c += p[q] * o[q];
-      if (!(c > 0)) f.amg_suspended_ = true;
-    }
-  } curvature{*this, p, o, 3 * n};
   if (!drag) {
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {

@@ -90,6 +90,10 @@ class ImplicitObjective final : public Objective {
       override;  // not used by Newton: precondition() is block Jacobi
   bool has_preconditioner() const override { return true; }
   void precondition(const Vertices& r, Vertices& z) override;
+  /// Under multigrid, negative curvature suspends it until the next full linearisation.
+  void negative_curvature() override {
+    if (amg_active_) amg_suspended_ = true;
+  }
 
   /// Chooses the preconditioner (Automatic by default); takes effect at the next linearize().
   void set_preconditioner(ImplicitPreconditioner p) { mode_ = p; }

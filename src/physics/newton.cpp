@@ -95,6 +95,7 @@ int solve_step(Objective& f, const Vertices& G, Vertices& p, double rel_tol, int
     if (rigid) rigid->apply(Hd);
     const double dHd = flat(d).dot(flat(Hd));
     if (!(dHd > 0)) {
+      f.negative_curvature();
       if (it == 0) flat(p) = flat(z);  // negative curvature at once: preconditioned descent
       break;
     }

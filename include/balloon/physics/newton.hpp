@@ -29,6 +29,9 @@ struct Objective {
   /// z = P⁻¹ r with P symmetric positive definite, an approximation of H at the linearisation
   /// point (#V by 3 each).
   virtual void precondition(const Vertices& r, Vertices& z) { z = r; }
+  /// Told when CG meets a direction d with dᵀ H d ≤ 0 (and stops there), so an objective can
+  /// change how it preconditions the next Newton iteration. Does nothing by default.
+  virtual void negative_curvature() {}
 };
 
 /// Buffers of minimize_newton, kept between calls so that repeated solves (one per implicit
