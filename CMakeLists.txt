@@ -71,6 +71,7 @@ add_library(balloon_geometry STATIC
   src/geometry/silhouette.cpp
   src/geometry/sphere_meshes.cpp
   src/geometry/subdivide.cpp
+  src/geometry/broad_phase.cpp
 )
 target_include_directories(balloon_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -83,6 +84,7 @@ set_source_files_properties(
   PROPERTIES COMPILE_OPTIONS "${BALLOON_CGAL_WARNINGS}")
 set_source_files_properties(src/geometry/tri_mesh.cpp src/geometry/measures.cpp src/geometry/weld.cpp
   src/geometry/embree_scene.cpp src/geometry/silhouette.cpp src/geometry/sphere_meshes.cpp
+  src/geometry/broad_phase.cpp
   PROPERTIES COMPILE_OPTIONS "${BALLOON_WARNINGS}")
 
 # --- balloon_io: mesh readers (own + assimp), the import policy, OBJ/PLY export -----------------
@@ -99,6 +101,7 @@ add_library(balloon_io STATIC
   src/io/scene_mesh.cpp
   src/io/runner.cpp
   src/io/world_runner.cpp
+  src/io/rig_output.cpp
   src/io/model_selection.cpp
   src/io/render.cpp
   src/io/check_report.cpp
@@ -128,6 +131,12 @@ add_library(balloon_physics STATIC
   src/physics/implicit_step.cpp
   src/physics/membrane.cpp
   src/physics/world.cpp
+  src/physics/barrier.cpp
+  src/physics/world_objective.cpp
+  src/physics/tether.cpp
+  src/physics/simulation_rig.cpp
+  src/physics/mesh_contact.cpp
+  src/physics/contact_primitives.cpp
 )
 target_include_directories(balloon_physics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -206,6 +215,12 @@ if(BULLET_FOUND)
 else()
   message(STATUS "Bullet not found: the balloon_bullet_peer benchmark is not built")
 endif()
+
+# What the contact broad phase costs (rtcCollide against the brute force).
+add_executable(balloon_broad_phase_bench tools/broad_phase_bench.cpp)
+target_link_libraries(balloon_broad_phase_bench PRIVATE balloon_geometry)
+target_include_directories(balloon_broad_phase_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the internal broad phase it times
+target_compile_options(balloon_broad_phase_bench PRIVATE ${BALLOON_WARNINGS})
 
 # --- install: headers, libraries, the command, the CMake package and balloon.pc ----------------
 if(BALLOON_INSTALL)

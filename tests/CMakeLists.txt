@@ -30,8 +30,10 @@ add_executable(geometry_tests
   geometry/sphere_meshes_test.cpp
   geometry/subdivide_test.cpp
   geometry/reference_validation_test.cpp
+  geometry/broad_phase_test.cpp
 )
 target_link_libraries(geometry_tests PRIVATE balloon_test_main balloon_geometry balloon_physics)
+target_include_directories(geometry_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the internal broad phase under test
 target_compile_options(geometry_tests PRIVATE ${BALLOON_WARNINGS})
 balloon_catch_tests(geometry_tests
   PROPERTIES ENVIRONMENT "BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
@@ -44,11 +46,13 @@ add_executable(io_tests
   io/project_meshes_cgal_test.cpp
   io/scene_test.cpp
   io/render_test.cpp
+  io/rig_output_test.cpp
   io/fuzz_regression_test.cpp
   io/model_selection_test.cpp
   io/printable_test.cpp
   io/bodies_test.cpp
   io/two_balloons_test.cpp
+  io/contact_scenes_test.cpp
   io/frame_formats_test.cpp
 )
 target_link_libraries(io_tests PRIVATE balloon_test_main balloon_io balloon_geometry nlohmann_json::nlohmann_json PNG::PNG)
@@ -83,6 +87,9 @@ add_executable(physics_tests
   physics/membrane_test.cpp
   physics/membrane_dynamics_test.cpp
   physics/world_test.cpp
+  physics/contact_test.cpp
+  physics/tether_test.cpp
+  physics/contact_primitives_test.cpp
 )
 target_link_libraries(physics_tests PRIVATE balloon_test_main balloon_physics balloon_geometry)
 target_include_directories(physics_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal kernels under test

@@ -16,7 +16,7 @@ echo "fuzz: building targets with $CXX"
 "$CXX" "${flags[@]}" "$root/tests/fuzz/fuzz_mesh.cpp" "$root/src/io/mesh_reader.cpp" "$root/src/io/assimp_reader.cpp" \
   "$root/src/io/vtu.cpp" "$root/src/geometry/weld.cpp" "${common[@]}" -lassimp -o "$out/fuzz_mesh" &
 "$CXX" "${flags[@]}" "$root/tests/fuzz/fuzz_scene.cpp" "$root/src/io/scene.cpp" "$root/src/io/frame_format.cpp" \
-  "$root/src/physics/membrane.cpp" "${common[@]}" -o "$out/fuzz_scene" &
+  "$root/src/physics/membrane.cpp" "$root/src/physics/tether.cpp" "${common[@]}" -o "$out/fuzz_scene" &
 wait
 status=0
 for target in mesh scene; do

@@ -23,4 +23,10 @@ echo "test-sanitizers: excluding 'The model chosen for a tolerance meets it' (lo
 # the instrumented libraries, and the Python module would need the sanitizer runtime preloaded into
 # /usr/bin/python3: the normal build runs both. The C interface is sanitized here (c.api).
 echo "test-sanitizers: excluding install.* (consumer projects) and not building the Python module"
-ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 -E "Memory stays bounded|The model chosen for a tolerance meets it|^install\\."
+# The bouquet and the box scenes (200 and 300 steps of 7 and 6 bodies) take minutes here (the
+# bouquet 4 min); the normal build runs them, and the box's control run (100 steps, the box
+# contact), the crumpling envelope (self contact) and the physics contact tests take the contact
+# code through the sanitizers here.
+echo "test-sanitizers: excluding the bouquet and box scenes' full runs (minutes here; the normal build runs them)"
+ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 \
+  -E "Memory stays bounded|The model chosen for a tolerance meets it|^install\\.|The bouquet in a gusting wind|Balloons poured into a box never intersect"

@@ -4,6 +4,8 @@
 
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/icosphere.hpp"
@@ -11,6 +13,7 @@
 #include "balloon/io/import.hpp"
 #include "balloon/io/mesh_reader.hpp"
 #include "balloon/io/render.hpp"
+#include "balloon/io/rig_output.hpp"
 #include "cli/commands.hpp"
 
 namespace balloon::cli {
@@ -24,7 +27,27 @@ struct RenderArgs {
   int width = 800, height = 600;
   std::vector<double> view;
   double strain_max = 0;
+  std::string tethers;
+  std::vector<std::string> planes, points;
 };
+
+/// Numbers separated by commas, exactly `count` of them; throws InvalidInput naming the option.
+std::vector<double> numbers(const std::string& text, std::size_t count, const char* option, const char* form) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      out.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InvalidInput(std::string(option) + " takes " + form + ", got \"" + printable(text, 60) + "\"");
+    }
+  }
+  if (out.size() != count) throw InvalidInput(std::string(option) + " takes " + form + ", got \"" + printable(text, 60) + "\"");
+  return out;
+}
 
 /// A mesh as stored (frames keep their vertex order), or an icosphere. *file_strain: the file's
 /// per-vertex `strain` (a VTU frame's point data), or left empty.
@@ -62,6 +85,15 @@ int run_render(const RenderArgs& a) {
     if (a.view.size() != 3) throw InvalidInput("--view takes three numbers: x,y,z");
     o.view = Eigen::Vector3d(a.view[0], a.view[1], a.view[2]);
   }
+  if (!a.tethers.empty()) o.lines = read_tethers_obj(a.tethers);
+  for (const std::string& p : a.planes) {
+    const std::vector<double> q = numbers(p, 6, "--plane", "a point and a normal, px,py,pz,nx,ny,nz");
+    o.planes.emplace_back(Eigen::Vector3d(q[0], q[1], q[2]), Eigen::Vector3d(q[3], q[4], q[5]));
+  }
+  for (const std::string& p : a.points) {
+    const std::vector<double> q = numbers(p, 3, "--point", "x,y,z");
+    o.points.emplace_back(q[0], q[1], q[2]);
+  }
   Eigen::VectorXd strain;
   if (!a.rest.empty()) {
     load(a.rest, a.radius, F0V, F0);
@@ -98,6 +130,9 @@ void add_render_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--height", a->height, "Image height, pixels")->capture_default_str();
   cmd->add_option("--view", a->view, "View direction x,y,z (camera looks along it)")->delimiter(',');
   cmd->add_option("--strain-max", a->strain_max, "Strain at the top of the colour scale (default: the largest)");
+  cmd->add_option("--tethers", a->tethers, "Strings to draw: a frame's frame_NNNNNN_tethers.obj (OBJ polylines)");
+  cmd->add_option("--plane", a->planes, "A plane to draw as a chequered ground: px,py,pz,nx,ny,nz (repeatable)");
+  cmd->add_option("--point", a->points, "A point to draw, e.g. a payload: x,y,z (repeatable)");
   cmd->callback([a, &run] { run = [a] { return run_render(*a); }; });
 }
 

@@ -158,6 +158,18 @@ void render_png(const std::string& path, const Vertices& X, const Faces& F, cons
   const Eigen::Vector3d c = mesh.centre();
   double radius = 0;
   for (Eigen::Index i = 0; i < X.rows(); ++i) radius = std::max(radius, (X.row(i).transpose() - c).norm());
+  for (const Vertices& l : o.lines)
+    for (Eigen::Index k = 0; k < l.rows(); ++k)
+      if (!l.row(k).allFinite()) throw InvalidInput("a line to draw has a point that is not finite");
+  for (const Eigen::Vector3d& p : o.points)
+    if (!p.allFinite()) throw InvalidInput("a point to draw is not finite");
+  for (const auto& [p, n] : o.planes)
+    if (!p.allFinite() || !n.allFinite() || !(n.norm() > 0)) throw InvalidInput("a plane to draw needs a finite point and a non-zero normal");
+  if (o.fit_all) {
+    for (const Vertices& l : o.lines)
+      for (Eigen::Index k = 0; k < l.rows(); ++k) radius = std::max(radius, (l.row(k).transpose() - c).norm());
+    for (const Eigen::Vector3d& p : o.points) radius = std::max(radius, (p - c).norm());
+  }
   const int font = std::max(1, o.height / 200);
   double smax = o.strain_max;
   if (strain && smax <= 0) smax = std::max(1e-6, strain->maxCoeff());
@@ -178,6 +190,23 @@ void render_png(const std::string& path, const Vertices& X, const Faces& F, cons
   const double scale = 2.1 * radius / std::min(view_w, o.height);  // metres per pixel
 
   Image img(o.width, o.height);
+  // depth along the view of what each pixel shows (+inf: the background)
+  std::vector<double> depth(static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height),
+                            std::numeric_limits<double>::infinity());
+  const double square = radius / 3.0;  // the planes' chequer
+  // each plane once: its point relative to the centre, its unit normal and two axes in it
+  struct DrawnPlane {
+    Eigen::Vector3d q, n, a, b;
+  };
+  std::vector<DrawnPlane> drawn;
+  for (const auto& [pp, pn] : o.planes) {
+    DrawnPlane dp;
+    dp.q = pp - c;
+    dp.n = pn.normalized();
+    dp.a = dp.n.cross(std::abs(dp.n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX()).normalized();
+    dp.b = dp.n.cross(dp.a);
+    drawn.push_back(dp);
+  }
   const Eigen::Vector3d light = (-d + 0.4 * up - 0.3 * right).normalized();
   {
     detail::FpTrapGuard guard;
@@ -201,11 +230,43 @@ void render_png(const std::string& path, const Vertices& X, const Faces& F, cons
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(mesh.scene(), &ctx, &rh);
+        const double t_mesh = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<double>::infinity()
+                                                                       : static_cast<double>(rh.ray.tfar);
+        // the nearest plane in front of the envelope
+        double t_plane = t_mesh;
+        const DrawnPlane* hit = nullptr;
+        Eigen::Vector3d plane_hit = Eigen::Vector3d::Zero();  // relative to the centre
+        for (const DrawnPlane& dp : drawn) {
+          const double dn = dp.n.dot(d);
+          if (std::abs(dn) < 1e-9) continue;
+          const double t = dp.n.dot(dp.q - origin) / dn;
+          if (!(t > 0 && t < t_plane)) continue;
+          // a disc of twice the picture's radius about the picture's centre: a plane seen edge-on
+          // does not fill the picture to the horizon
+          const Eigen::Vector3d at = origin + t * d;
+          if ((at - dp.n * dp.n.dot(at - dp.q)).norm() > 2.0 * radius) continue;
+          t_plane = t;
+          plane_hit = at;
+          hit = &dp;
+        }
+        if (hit) {
+          // chequered, in the plane's own axes
+          const Eigen::Vector3d world = plane_hit + c;
+          const Eigen::Vector3d& plane_n = hit->n;
+          const long ia = static_cast<long>(std::floor(world.dot(hit->a) / square)),
+                     ib = static_cast<long>(std::floor(world.dot(hit->b) / square));
+          const double shade = 0.55 + 0.45 * std::abs(plane_n.dot(light));
+          const unsigned char g = static_cast<unsigned char>(((ia + ib) % 2 == 0 ? 190.0 : 150.0) * shade);
+          img.set(x, y, {g, g, static_cast<unsigned char>(std::min(255.0, g * 1.08))});
+          depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x)] = t_plane;
+          continue;
+        }
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
           const unsigned char g = static_cast<unsigned char>(235 + 15.0 * y / o.height);
           img.set(x, y, {g, g, g});
           continue;
         }
+        depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x)] = t_mesh;
         Eigen::Vector3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
         n.normalize();
         const double lambert = std::abs(n.dot(light));
@@ -220,6 +281,42 @@ void render_png(const std::string& path, const Vertices& X, const Faces& F, cons
         img.set(x, y, {static_cast<unsigned char>(base[0] * shade), static_cast<unsigned char>(base[1] * shade),
                        static_cast<unsigned char>(base[2] * shade)});
       }
+  }
+  // lines and points over the picture where nothing nearer hides them: a point X is at pixel
+  // ((X − c)·right / scale + view_w/2, −(X − c)·up / scale + height/2), depth (X − c)·d + 3 radius
+  auto pixel_of = [&](const Eigen::Vector3d& at, double& px, double& py, double& t) {
+    const Eigen::Vector3d q = at - c;
+    px = q.dot(right) / scale + view_w / 2.0 - 0.5;
+    py = -q.dot(up) / scale + o.height / 2.0 - 0.5;
+    t = q.dot(d) + 3.0 * radius;
+  };
+  const Rgb ink_line = {40, 35, 30};
+  auto plot = [&](int x, int y, double t) {
+    if (x < 0 || y < 0 || x >= view_w || y >= o.height) return;
+    if (t <= depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x)] + 1e-3 * radius)
+      img.set(x, y, ink_line);
+  };
+  const int thick = std::max(1, o.height / 400);
+  for (const Vertices& l : o.lines)
+    for (Eigen::Index k = 0; k + 1 < l.rows(); ++k) {
+      double x0, y0, t0, x1, y1, t1;
+      pixel_of(l.row(k).transpose(), x0, y0, t0);
+      pixel_of(l.row(k + 1).transpose(), x1, y1, t1);
+      const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(x1 - x0), std::abs(y1 - y0)))));
+      if (steps > 100000) continue;  // far outside the picture
+      for (int q = 0; q <= steps; ++q) {
+        const double f = static_cast<double>(q) / steps;
+        const int x = static_cast<int>(std::lround(x0 + f * (x1 - x0))), y = static_cast<int>(std::lround(y0 + f * (y1 - y0)));
+        for (int dy = 0; dy < thick; ++dy)
+          for (int dx = 0; dx < thick; ++dx) plot(x + dx, y + dy, t0 + f * (t1 - t0));
+      }
+    }
+  for (const Eigen::Vector3d& p : o.points) {
+    double px, py, t;
+    pixel_of(p, px, py, t);
+    const int half = 3 * thick;
+    for (int dy = -half; dy <= half; ++dy)
+      for (int dx = -half; dx <= half; ++dx) plot(static_cast<int>(std::lround(px)) + dx, static_cast<int>(std::lround(py)) + dy, t);
   }
   if (o.legend && strain) {
     const int bar_w = std::max(bar_w_min, o.width / 42), x0 = view_w + 4 * font, top = o.height / 8,

@@ -13,20 +13,22 @@
 #include "balloon/io/export.hpp"
 #include "balloon/io/frame_writers.hpp"
 #include "balloon/io/render.hpp"
+#include "balloon/io/rig_output.hpp"
 #include "balloon/physics/drag.hpp"
 #include "io/runner_internal.hpp"
 
 namespace balloon {
 namespace {
 
+// without the line end: payload columns may follow
 std::string csv_header() {
-  return "t,volume,area,pressure,gauge,moles,max_strain,cx,cy,cz,vx,vy,vz,drag_area,energy\n";
+  return "t,volume,area,pressure,gauge,moles,max_strain,cx,cy,cz,vx,vy,vz,drag_area,energy";
 }
 
 void csv_row(std::string& out, const Diagnostics& d) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g\n", d.time,
+                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.12g", d.time,
                 d.volume, d.area, d.pressure, d.gauge, d.moles, d.max_strain, d.centroid.x(),
                 d.centroid.y(), d.centroid.z(), d.velocity.x(), d.velocity.y(), d.velocity.z(),
                 d.drag_area, d.energy);
@@ -73,6 +75,23 @@ bool detail::record_failure(RunSummary& s, const std::exception& e, double time,
   if (dynamic_cast<const OutOfModelRange*>(&e))
     s.message += std::string(" (to go on, ") + fix + ", or end the run sooner with solver.duration)";
   return dynamic_cast<const IoError*>(&e) != nullptr;
+}
+
+void detail::add_contact(RunSummary& s, const Simulation& sim) {
+  const ContactReport& r = sim.contact_report();
+  const Colliders& cs = sim.colliders();
+  if (!(r.distance > 0)) return;  // contact off for this body
+  if (!s.contact) {
+    s.contact = true;
+    for (const PlaneCollider& p : cs.planes) s.collider_names.push_back(p.name);
+    for (const MeshCollider& m : cs.meshes) s.collider_names.push_back(m.name);
+    s.collider_forces.assign(s.collider_names.size(), Eigen::Vector3d::Zero());
+    s.min_distance = r.min_distance;
+    s.contact_distance = r.distance;
+    s.contact_stiffness = r.stiffness;
+  }
+  for (std::size_t c = 0; c < r.force.size() && c < s.collider_forces.size(); ++c) s.collider_forces[c] += r.force[c];
+  s.min_distance = std::min(s.min_distance, r.min_distance);
 }
 
 std::string detail::pop_event_json(const PopEvent& pop) { return pop_json(pop).dump(); }
@@ -133,6 +152,17 @@ std::string detail::summary_json(const RunSummary& s) {
                         {"final", final_json(b.final_state)}});
     j["bodies"] = bodies;
   }
+  if (s.contact) {
+    nlohmann::json colliders = nlohmann::json::array();
+    for (std::size_t c = 0; c < s.collider_names.size(); ++c)
+      colliders.push_back({{"name", s.collider_names[c]}, {"force", vec(s.collider_forces[c])}});
+    j["colliders"] = colliders;
+    j["min_distance"] = std::isfinite(s.min_distance) ? nlohmann::json(s.min_distance) : nlohmann::json(nullptr);
+    j["contact"] = {{"distance", s.contact_distance}, {"stiffness", s.contact_stiffness}};
+  }
+  if (!s.bodies.empty()) {
+    j["bodies_touch"] = !s.bodies_pass_through;
+  }
   j["frames"] = s.frames;
   j["frame_times"] = s.frame_times;
   if (s.model) {
@@ -186,11 +216,26 @@ Gas scene_gas(const Scene& scene, const EnvelopeModel& env) {
   return gas;
 }
 
-Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, const Gas& gas, std::string* drag_reason) {
+Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, const Gas& gas, std::string* drag_reason,
+                                 const Colliders* colliders) {
   const Faces& F = env.rest.F();
   const Vertices& X0 = env.rest.V();
   const Eigen::Index nv = env.rest.num_vertices();
   Simulation sim(env, gas, scene.environment, scene.solver, scene.position);
+  if (!scene.collider_specs.empty()) {
+    try {
+      sim.set_colliders(colliders ? *colliders : scene_colliders(scene));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
+    }
+  }
+  if (!scene.tethers.empty()) {
+    try {
+      sim.set_rigging(body_rigging(scene, 0, sim.positions()));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
+    }
+  }
   std::string reason;
   {
     constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -244,6 +289,7 @@ Simulation make_scene_simulation(const Scene& scene, std::string* drag_reason) {
 
 World make_scene_world(const Scene& scene, std::string* drag_reason) {
   std::vector<Simulation> bodies;
+  const Colliders colliders = scene_colliders(scene);  // (mesh files read once for all bodies)
   for (std::size_t i = 0; i < body_count(scene); ++i) {
     const Scene one = body_scene(scene, i);
     const std::string who = scene.bodies.empty()
@@ -254,7 +300,7 @@ World make_scene_world(const Scene& scene, std::string* drag_reason) {
       EnvelopeModel env = scene_envelope(one, scene_mesh(one));
       const Gas gas = scene_gas(one, env);
       std::string reason;
-      bodies.push_back(make_scene_simulation(one, env, gas, &reason));
+      bodies.push_back(make_scene_simulation(one, env, gas, &reason, &colliders));
       if (i == 0 && drag_reason) *drag_reason = reason;
     } catch (const OutOfModelRange& e) {
       if (who.empty()) throw;
@@ -267,7 +313,15 @@ World make_scene_world(const Scene& scene, std::string* drag_reason) {
       throw IoError(who + "'envelope.mesh': " + e.what());
     }
   }
-  return World(std::move(bodies), scene.connections);
+  World world(std::move(bodies), scene.connections);
+  if (world.size() > 1 && scene.colliders.options.bodies && is_implicit(scene.solver.integrator)) {
+    try {
+      world.enable_body_contact();
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
+    }
+  }
+  return world;
 }
 
 RunSummary run_scene(const Scene& asked, const RunOptions& options) {
@@ -279,6 +333,9 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
                          "solver.dt instead");
     return detail::run_bodies(asked, options);
   }
+  if (asked.tolerance > 0 && (!asked.collider_specs.empty() || !asked.tethers.empty()))
+    throw InvalidInput(printable(asked.name, 80) + ": a tolerance (solver.tolerance or --tolerance) does not choose the model "
+                       "of a scene with colliders or tethers yet: set solver.integrator (implicit_euler) and solver.dt instead");
   const auto t_start = std::chrono::steady_clock::now();
   std::optional<ModelChoice> model;
   Scene chosen_scene;
@@ -315,7 +372,8 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
   s.model = model;
 
   AtomicWriter series_file((fs::path(options.out_dir) / "timeseries.csv").string());
-  series_file.write(csv_header());
+  const std::size_t payloads = sim.rigging().payloads.size();
+  series_file.write(csv_header() + payload_columns(payloads) + "\n");
   std::string series;  // rows since the last hand-over to series_file
   bool series_lost = false;  // a write to series_file failed: it removed its file
   double series_time = -1;   // time of the last row
@@ -327,6 +385,8 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
   auto add_row = [&](const Diagnostics& d) {
     record(d);
     csv_row(series, d);
+    if (payloads > 0) append_payload_values(series, sim.payload_positions());
+    series += "\n";
     series_time = d.time;
     try {
       series_file.write(series);
@@ -349,11 +409,18 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
     std::snprintf(comment, sizeof comment, "balloon frame t = %.6f s", sim.time());
     fr.comment = comment;
     frames.write(fr);
+    if (!sim.rigging().tethers.empty())
+      write_file_atomically((fs::path(options.out_dir) / (FrameWriter::frame_stem(frames.frames() - 1) + "_tethers.obj")).string(),
+                            tethers_obj(sim.tether_polylines(), comment));
     s.frames = frames.frames();
     frame_time = sim.time();
     if (scene.render) {
       RenderOptions ro;
       ro.strain_max = scene.solver.pop_stretch - 1.0;  // one scale for the whole sequence
+      ro.lines = sim.tether_polylines();
+      ro.points = sim.payload_positions();
+      for (const PlaneCollider& p : scene.colliders.planes) ro.planes.emplace_back(p.point, p.normal);
+      collider_lines(sim.colliders(), ro.lines);
       const fs::path png = fs::path(options.out_dir) / (FrameWriter::frame_stem(s.frames - 1) + ".png");
       render_png(png.string(), sim.positions(), sim.envelope().rest.F(), &strain, ro);
     }
@@ -417,6 +484,7 @@ RunSummary run_scene(const Scene& asked, const RunOptions& options) {
     s.steps = sim.steps();
     s.halved_steps = sim.implicit_halved_steps();
     s.simulated_time = sim.time();
+    detail::add_contact(s, sim);
     {
       // Every drag-area method on the final shape, along the final relative flow.
       const Eigen::Vector3d u = s.final_state.velocity - scene.environment.wind;
@@ -515,6 +583,20 @@ std::string format_report(const RunSummary& s) {
       o << line;
     }
   }
+  for (std::size_t c = 0; c < s.collider_names.size(); ++c) {
+    const Eigen::Vector3d& f = s.collider_forces[c];
+    std::snprintf(line, sizeof line, "%-10s %s: force on the envelopes at the end (%.4g, %.4g, %.4g) N\n",
+                  c == 0 ? "contact" : "", printable(s.collider_names[c], 40).c_str(), f.x(), f.y(), f.z());
+    o << line;
+  }
+  if (s.contact) {
+    std::snprintf(line, sizeof line, "%-10s smallest gap between surfaces over the run %.4g m (the barrier acts below %.4g m)\n", s.collider_names.empty() ? "contact" : "",
+                  s.min_distance, s.contact_distance);
+    o << line;
+  }
+  if (s.bodies_pass_through)
+    o << "note       the bodies pass through each other: contact between bodies needs solver.integrator implicit_euler\n"
+         "           (or bdf2) and contact.bodies true\n";
   if (s.halved_steps > 0) {
     std::snprintf(line, sizeof line,
                   "note       %ld implicit steps were taken in halves (their Newton solve failed at the whole step); a smaller\n"

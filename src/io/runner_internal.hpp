@@ -21,6 +21,9 @@ std::string pop_event_json(const PopEvent& pop);
 /// Records a run that stopped after its start on `e` (anything but SolverDiverged): status
 /// "failed", the message with where it stopped (`time`, `steps` of `total_steps`) and, for an
 /// OutOfModelRange, what to do (`fix`). Returns whether writing an output was what failed.
+/// Adds a body's contact report to the summary (the collider forces summed over bodies, the
+/// smallest distance): nothing without colliders.
+void add_contact(RunSummary& summary, const Simulation& sim);
 bool record_failure(RunSummary& summary, const std::exception& e, double time, long steps, long total_steps,
                     const char* fix);
 

@@ -42,6 +42,7 @@ class Reader {
     return path_.empty() ? key : path_ + "." + key;
   }
   bool has(const std::string& key) const { return j_.contains(key); }
+  bool j_string(const std::string& key) const { return has(key) && j_.at(key).is_string(); }
 
   double number(const std::string& key, double fallback) {
     used_.insert(key);
@@ -430,6 +431,139 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       s.connections.push_back(g);
     }
   }
+  if (const json* colliders = top.array("colliders")) {
+    for (size_t i = 0; i < colliders->size(); ++i) {
+      Reader c = top.element("colliders", *colliders, i);
+      Scene::ColliderSpec spec;
+      spec.name = c.string("name", "collider " + std::to_string(i));
+      spec.friction = c.non_negative("friction", 0.0, "(Coulomb coefficient)");
+      const int kinds = int(c.has("plane")) + int(c.has("box")) + int(c.has("mesh"));
+      if (kinds != 1)
+        c.fail("", std::string(kinds == 0 ? "needs its shape" : "has more than one shape") +
+                       ": one of {\"plane\": {\"point\": [x, y, z], \"normal\": [x, y, z]}}, {\"box\": {\"min\": [x, y, z], "
+                       "\"max\": [x, y, z]}} or {\"mesh\": \"file.obj\", \"position\": [x, y, z], \"scale\": s}");
+      if (c.has("plane")) {
+        spec.kind = Scene::ColliderSpec::Kind::Plane;
+        Reader pl = c.object("plane");
+        if (!pl.has("normal")) pl.fail("normal", "is missing: give the unit normal into the free side, e.g. [0, 0, 1] for a floor");
+        spec.point = pl.vector3("point", spec.point);
+        spec.normal = pl.vector3("normal", spec.normal);
+        if (!(spec.normal.norm() > 1e-12))
+          pl.fail("normal", "must be a non-zero vector (the direction of the free side), got [0, 0, 0]");
+        pl.finish();
+        spec.normal.normalize();
+        PlaneCollider p;
+        p.name = spec.name;
+        p.friction = spec.friction;
+        p.point = spec.point;
+        p.normal = spec.normal;
+        s.colliders.planes.push_back(p);
+      } else if (c.has("box")) {
+        spec.kind = Scene::ColliderSpec::Kind::Box;
+        Reader bx = c.object("box");
+        if (!bx.has("min") || !bx.has("max")) bx.fail("", "needs its corners: {\"min\": [x, y, z], \"max\": [x, y, z]} in m");
+        spec.min = bx.vector3("min", spec.min);
+        spec.max = bx.vector3("max", spec.max);
+        spec.open_top = bx.boolean("open_top", false);
+        if (!((spec.max - spec.min).minCoeff() > 0))
+          bx.fail("max", "must exceed 'min' in x, y and z (a box with volume)");
+        bx.finish();
+      } else {
+        spec.kind = Scene::ColliderSpec::Kind::Mesh;
+        spec.file = c.string("mesh", "");
+        if (spec.file.empty()) c.fail("mesh", "must name a mesh file (relative to the scene's folder)");
+        spec.position = c.vector3("position", spec.position);
+        spec.scale = c.positive("scale", 1.0, "(a factor to metres)");
+      }
+      c.finish();
+      s.collider_specs.push_back(spec);
+    }
+  }
+  const long long body_total = several ? static_cast<long long>(s.bodies.size()) : 1;
+  if (const json* payloads = top.array("payloads")) {
+    for (size_t i = 0; i < payloads->size(); ++i) {
+      Reader r = top.element("payloads", *payloads, i);
+      Payload p;
+      p.name = r.string("name", "payload " + std::to_string(i));
+      if (!r.has("mass")) r.fail("mass", "is missing: give the payload's mass in kg");
+      p.mass = r.positive("mass", p.mass, "kg");
+      p.drag_coefficient = r.non_negative("cd", 0.0, "(drag coefficient)");
+      p.area = r.non_negative("area", 0.0, "m^2 (drag area)");
+      if (!r.has("position")) r.fail("position", "is missing: give where the payload starts, [x, y, z] in m");
+      p.position = r.vector3("position", p.position);
+      r.finish();
+      s.payloads.push_back(p);
+    }
+  }
+  if (const json* tethers = top.array("tethers")) {
+    std::vector<long long> holder(s.payloads.size(), -1);
+    for (size_t i = 0; i < tethers->size(); ++i) {
+      Reader r = top.element("tethers", *tethers, i);
+      Scene::SceneTether st;
+      st.tether.name = r.string("name", "tether " + std::to_string(i));
+      const long long body = r.integer("body", 0, 0);
+      if (body >= body_total)
+        r.fail("body", "names body " + std::to_string(body) + ", but the scene has " + std::to_string(body_total) +
+                           (body_total == 1 ? " body (0)" : " bodies, numbered 0.." + std::to_string(body_total - 1)));
+      st.body = static_cast<int>(body);
+      if (r.has("attach") && r.j_string("attach")) {
+        const std::string a = r.string("attach", "bottom");
+        if (a != "bottom") r.fail("attach", "must be a vertex index or \"bottom\" (the lowest vertex at the start), got \"" + printable(a, 40) + "\"");
+        st.vertex = -1;
+      } else {
+        st.vertex = r.integer("attach", -1, 0);
+      }
+      if (!r.has("to")) r.fail("to", "is missing: give {\"anchor\": [x, y, z]} or {\"payload\": P}");
+      Reader to = r.object("to");
+      const bool anchor = to.has("anchor"), payload = to.has("payload"), other = to.has("body");
+      if (other)
+        to.fail("body", "ties two bodies together, which is not supported yet: tie each body to an anchor or to a "
+                        "payload of its own");
+      if (anchor == payload) to.fail("", "must name one end: {\"anchor\": [x, y, z]} or {\"payload\": P}");
+      if (anchor) {
+        st.tether.to = Tether::End::Anchor;
+        st.tether.anchor = to.vector3("anchor", Eigen::Vector3d::Zero());
+      } else {
+        st.tether.to = Tether::End::Payload;
+        const long long pi = to.integer("payload", 0, 0);
+        if (pi >= static_cast<long long>(s.payloads.size()))
+          to.fail("payload", "names payload " + std::to_string(pi) + ", but the scene has " +
+                                 std::to_string(s.payloads.size()) + " (list them under 'payloads')");
+        if (holder[static_cast<size_t>(pi)] >= 0 && holder[static_cast<size_t>(pi)] != body)
+          to.fail("payload", "is held by bodies " + std::to_string(holder[static_cast<size_t>(pi)]) + " and " +
+                                 std::to_string(body) + ", which is not supported yet: give each body its own payload");
+        holder[static_cast<size_t>(pi)] = body;
+        st.tether.payload = static_cast<int>(pi);
+      }
+      to.finish();
+      if (!r.has("length")) r.fail("length", "is missing: give the string's rest length in m");
+      st.tether.length = r.positive("length", 1.0, "m");
+      st.tether.mass = r.non_negative("mass", 0.0, "kg");
+      st.tether.segments = r.integer("segments", st.tether.mass > 0 ? 8 : 1, 1);
+      if (st.tether.mass > 0 && st.tether.segments < 2)
+        r.fail("segments", "must be at least 2 for a string with mass (its mass sits on the joints between segments)");
+      st.tether.stiffness = r.positive("stiffness", st.tether.stiffness, "N/m (the whole string's)");
+      r.finish();
+      s.tethers.push_back(st);
+    }
+    for (size_t p = 0; p < holder.size(); ++p)
+      if (holder[p] < 0)
+        throw InvalidInput(printable(name) + ": 'payloads[" + std::to_string(p) + "]' is held by no tether: tie it with "
+                           "{\"to\": {\"payload\": " + std::to_string(p) + "}, ...} or drop it");
+  } else if (!s.payloads.empty()) {
+    throw InvalidInput(printable(name) + ": 'payloads' are held by no tether: add 'tethers' that tie them to a body");
+  }
+  {
+    Reader c = top.object("contact");
+    ContactOptions& o = s.colliders.options;
+    o.distance = c.non_negative("distance", o.distance, "m (the barrier's reach d_hat; 0 = 1e-3 of the envelope's size)");
+    o.stiffness = c.non_negative("stiffness", o.stiffness, "N/m (the barrier's kappa; 0 = automatic)");
+    o.friction_velocity = c.positive("friction_velocity", o.friction_velocity, "m/s");
+    o.self = c.boolean("self", o.self);
+    o.bodies = c.boolean("bodies", o.bodies);
+    o.body_friction = c.non_negative("body_friction", o.body_friction, "(Coulomb coefficient between envelopes)");
+    c.finish();
+  }
   {
     Reader a = top.object("ambient");
     const std::string model = a.choice("model", "constant", {"constant", "standard_atmosphere"});
@@ -477,6 +611,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.environment.gravity = w.vector3("gravity", s.environment.gravity);
     s.environment.buoyancy = w.boolean("buoyancy", s.environment.buoyancy);
     s.environment.wind = w.vector3("wind", s.environment.wind);
+    s.environment.gust = w.vector3("gust", s.environment.gust);
+    s.environment.gust_period = w.non_negative("gust_period", s.environment.gust_period, "s");
+    if (s.environment.gust.norm() > 0 && !(s.environment.gust_period > 0))
+      w.fail("gust_period", "must be > 0 s when a gust is given (the wind is wind + gust sin(2 pi t / gust_period))");
     w.finish();
   }
   {
@@ -517,6 +655,20 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   if (several && s.tolerance > 0)
     throw InvalidInput(printable(name) + ": 'solver.tolerance' chooses the model for one envelope and does not apply "
                        "to a scene with 'bodies': drop it and set solver.integrator and solver.dt");
+  if (!s.collider_specs.empty() && !is_implicit(s.solver.integrator) && s.tolerance == 0)
+    throw InvalidInput(printable(name) + ": 'colliders' need an implicit integrator, and 'solver.integrator' is " +
+                       integrator_name(s.solver.integrator) +
+                       ": an explicit step has no line search to keep it from crossing a surface; set "
+                       "solver.integrator to \"implicit_euler\" (or \"bdf2\")");
+  if (!s.tethers.empty() && s.solver.integrator != Integrator::ImplicitEuler && s.tolerance == 0)
+    throw InvalidInput(printable(name) + ": 'tethers' need 'solver.integrator' \"implicit_euler\" (strings and payloads are "
+                       "solved with the envelope in its backward Euler step), not " + integrator_name(s.solver.integrator));
+  if (!s.tethers.empty() && s.tolerance > 0)
+    throw InvalidInput(printable(name) + ": 'solver.tolerance' does not choose the model of a scene with 'tethers' yet: "
+                       "drop it and set solver.integrator \"implicit_euler\" and solver.dt");
+  if (!s.collider_specs.empty() && s.tolerance > 0)
+    throw InvalidInput(printable(name) + ": 'solver.tolerance' does not choose the model of a scene with 'colliders' "
+                       "yet: drop it and set solver.integrator (implicit_euler or bdf2) and solver.dt");
   if (s.duration / s.solver.dt > 1e9)
     throw InvalidInput(printable(name) + ": 'solver.duration' / 'solver.dt' is more than 1e9 steps; raise dt or shorten the run");
   return s;
@@ -534,6 +686,12 @@ Scene body_scene(const Scene& scene, std::size_t i) {
   Scene s = scene;
   s.bodies.clear();
   s.connections.clear();
+  s.tethers.clear();  // the body's own, as body 0
+  for (Scene::SceneTether st : scene.tethers)
+    if (st.body == static_cast<int>(i)) {
+      st.body = 0;
+      s.tethers.push_back(st);
+    }
   s.name = b.name;
   s.mesh = b.mesh;
   s.radius = b.radius;
@@ -553,6 +711,31 @@ Scene body_scene(const Scene& scene, std::size_t i) {
   s.fill_moles = b.fill_moles;
   s.solver.inflow = b.inflow;
   return s;
+}
+
+Rigging body_rigging(const Scene& scene, std::size_t i, const Vertices& start) {
+  Rigging rig;
+  std::vector<int> renumber(scene.payloads.size(), -1);
+  for (const Scene::SceneTether& st : scene.tethers) {
+    if (st.body != static_cast<int>(i)) continue;
+    Tether t = st.tether;
+    if (st.vertex >= start.rows())
+      throw InvalidInput(printable(scene.name, 80) + ": tether '" + printable(t.name, 40) + "' attaches to vertex " +
+                         std::to_string(st.vertex) + ", but the envelope has " + std::to_string(start.rows()) +
+                         " vertices (0.." + std::to_string(start.rows() - 1) + "): give a vertex in range or \"bottom\"");
+    const Eigen::Vector3d g = scene.environment.gravity;
+    t.vertex = st.vertex >= 0 ? st.vertex : lowest_vertex(start, g.norm() > 0 ? Eigen::Vector3d(g) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ()));
+    if (t.to == Tether::End::Payload) {
+      int& k = renumber[static_cast<std::size_t>(t.payload)];
+      if (k < 0) {
+        k = static_cast<int>(rig.payloads.size());
+        rig.payloads.push_back(scene.payloads[static_cast<std::size_t>(t.payload)]);
+      }
+      t.payload = k;
+    }
+    rig.tethers.push_back(t);
+  }
+  return rig;
 }
 
 Scene load_scene(const std::string& path) {
@@ -635,6 +818,47 @@ std::string scene_to_json(const Scene& s) {
       connections.push_back({{"bodies", {c.a, c.b}}, {"conductance", c.conductance}, {"open_at", c.open_at}});
     j["connections"] = connections;
   }
+  if (!s.collider_specs.empty()) {
+    json colliders = json::array();
+    auto v3 = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
+    for (const Scene::ColliderSpec& c : s.collider_specs) {
+      json e = {{"name", c.name}, {"friction", c.friction}};
+      if (c.kind == Scene::ColliderSpec::Kind::Plane) e["plane"] = {{"point", v3(c.point)}, {"normal", v3(c.normal)}};
+      else if (c.kind == Scene::ColliderSpec::Kind::Box) e["box"] = {{"min", v3(c.min)}, {"max", v3(c.max)}, {"open_top", c.open_top}};
+      else {
+        e["mesh"] = c.file;
+        e["position"] = v3(c.position);
+        e["scale"] = c.scale;
+      }
+      colliders.push_back(e);
+    }
+    j["colliders"] = colliders;
+  }
+  if (!s.payloads.empty()) {
+    json payloads = json::array();
+    for (const Payload& p : s.payloads)
+      payloads.push_back({{"name", p.name}, {"mass", p.mass}, {"cd", p.drag_coefficient}, {"area", p.area},
+                          {"position", {p.position.x(), p.position.y(), p.position.z()}}});
+    j["payloads"] = payloads;
+  }
+  if (!s.tethers.empty()) {
+    json tethers = json::array();
+    for (const Scene::SceneTether& st : s.tethers) {
+      const Tether& t = st.tether;
+      json to = t.to == Tether::End::Anchor ? json{{"anchor", {t.anchor.x(), t.anchor.y(), t.anchor.z()}}}
+                                            : json{{"payload", t.payload}};
+      tethers.push_back({{"name", t.name}, {"body", st.body}, {"attach", st.vertex < 0 ? json("bottom") : json(st.vertex)},
+                         {"to", to}, {"length", t.length}, {"mass", t.mass}, {"segments", t.segments},
+                         {"stiffness", t.stiffness}});
+    }
+    j["tethers"] = tethers;
+  }
+  j["contact"] = {{"distance", s.colliders.options.distance},
+                  {"stiffness", s.colliders.options.stiffness},
+                  {"friction_velocity", s.colliders.options.friction_velocity},
+                  {"self", s.colliders.options.self},
+                  {"bodies", s.colliders.options.bodies},
+                  {"body_friction", s.colliders.options.body_friction}};
   if (s.environment.ambient.model == Ambient::Model::Constant)
     j["ambient"] = {{"model", "constant"},
                     {"pressure", s.environment.ambient.constant.pressure},
@@ -645,6 +869,11 @@ std::string scene_to_json(const Scene& s) {
   const Eigen::Vector3d& g = s.environment.gravity;
   const Eigen::Vector3d& w = s.environment.wind;
   j["world"] = {{"gravity", {g.x(), g.y(), g.z()}}, {"buoyancy", s.environment.buoyancy}, {"wind", {w.x(), w.y(), w.z()}}};
+  if (s.environment.gust_period > 0) {
+    const Eigen::Vector3d& q = s.environment.gust;
+    j["world"]["gust"] = {q.x(), q.y(), q.z()};
+    j["world"]["gust_period"] = s.environment.gust_period;
+  }
   j["drag"] = {{"cd", s.environment.drag_coefficient},
                {"area", s.drag_area},
                {"accuracy", s.drag_accuracy},

@@ -49,4 +49,51 @@ EnvelopeModel scene_envelope(const Scene& s, TriMesh mesh) {
   return make_envelope(std::move(mesh), mass, s.material);
 }
 
+MeshCollider box_collider(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool open_top) {
+  MeshCollider m;
+  m.V.resize(8, 3);
+  for (int k = 0; k < 8; ++k)
+    m.V.row(k) << ((k & 1) ? hi.x() : lo.x()), ((k & 2) ? hi.y() : lo.y()), ((k & 4) ? hi.z() : lo.z());
+  // two triangles a side: bottom (z lo), top (z hi), and the four walls
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  m.F.resize(open_top ? 10 : 12, 3);
+  int f = 0;
+  for (int q = 0; q < 6; ++q) {
+    if (open_top && q == 1) continue;
+    m.F.row(f++) << quads[q][0], quads[q][1], quads[q][2];
+    m.F.row(f++) << quads[q][0], quads[q][2], quads[q][3];
+  }
+  return m;
+}
+
+Colliders scene_colliders(const Scene& s) {
+  Colliders c;
+  c.planes = s.colliders.planes;
+  c.options = s.colliders.options;
+  namespace fs = std::filesystem;
+  for (const Scene::ColliderSpec& spec : s.collider_specs) {
+    if (spec.kind == Scene::ColliderSpec::Kind::Plane) continue;
+    MeshCollider m;
+    if (spec.kind == Scene::ColliderSpec::Kind::Box) {
+      m = box_collider(spec.min, spec.max, spec.open_top);
+    } else {
+      fs::path p(spec.file);
+      if (p.is_relative() && !s.base_dir.empty()) p = fs::path(s.base_dir) / p;
+      ImportOptions o;
+      o.self_intersections = false;  // an obstacle may be any soup of triangles
+      ImportResult r = import_mesh(p.string(), o);
+      if (r.F.rows() == 0)
+        throw InvalidInput(printable(s.name, 80) + ": collider '" + printable(spec.name, 40) + "': " + printable(p.string()) +
+                           " has no triangles");
+      m.V = spec.scale * r.V;
+      m.V.rowwise() += spec.position.transpose();
+      m.F = r.F;
+    }
+    m.name = spec.name;
+    m.friction = spec.friction;
+    c.meshes.push_back(std::move(m));
+  }
+  return c;
+}
+
 }  // namespace balloon

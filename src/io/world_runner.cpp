@@ -12,6 +12,7 @@
 #include "balloon/io/export.hpp"
 #include "balloon/io/frame_writers.hpp"
 #include "balloon/io/render.hpp"
+#include "balloon/io/rig_output.hpp"
 #include "balloon/io/runner.hpp"
 #include "io/runner_internal.hpp"
 
@@ -26,7 +27,7 @@ std::string csv_header(std::size_t bodies) {
   std::string h = "t,moles_total";
   for (std::size_t i = 0; i < bodies; ++i)
     for (const char* c : kBodyColumns) h += std::string(",") + c + "_" + std::to_string(i);
-  return h + "\n";
+  return h;  // payload columns may follow
 }
 
 void csv_row(std::string& out, double t, double total, const std::vector<Diagnostics>& ds) {
@@ -39,7 +40,6 @@ void csv_row(std::string& out, double t, double total, const std::vector<Diagnos
                   d.velocity.x(), d.velocity.y(), d.velocity.z(), d.drag_area, d.energy);
     out += buf;
   }
-  out += "\n";
 }
 
 }  // namespace
@@ -97,7 +97,10 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
   s.initial_moles = world.total_moles();
 
   AtomicWriter series_file((fs::path(options.out_dir) / "timeseries.csv").string());
-  series_file.write(csv_header(nb));
+  // every body's payloads, body by body
+  std::size_t payloads = 0;
+  for (std::size_t i = 0; i < nb; ++i) payloads += world.body(i).rigging().payloads.size();
+  series_file.write(csv_header(nb) + payload_columns(payloads) + "\n");
   std::string series;
   bool series_lost = false;
   double series_time = -1;
@@ -114,6 +117,8 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
       s.max_strain = std::max(s.max_strain, ds[i].max_strain);
     }
     csv_row(series, world.time(), world.total_moles(), ds);
+    for (std::size_t i = 0; i < nb && payloads > 0; ++i) append_payload_values(series, world.body(i).payload_positions());
+    series += "\n";
     series_time = world.time();
     try {
       series_file.write(series);
@@ -150,11 +155,22 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
     std::snprintf(comment, sizeof comment, "balloon frame t = %.6f s, %zu bodies", world.time(), nb);
     fr.comment = comment;
     frames.write(fr);
+    std::vector<Vertices> strings;
+    for (std::size_t i = 0; i < nb; ++i)
+      for (Vertices& l : world.body(i).tether_polylines()) strings.push_back(std::move(l));
+    if (!strings.empty())
+      write_file_atomically((fs::path(options.out_dir) / (FrameWriter::frame_stem(frames.frames() - 1) + "_tethers.obj")).string(),
+                            tethers_obj(strings, comment));
     s.frames = frames.frames();
     frame_time = world.time();
     if (scene.render) {
       RenderOptions ro;
       ro.strain_max = pop - 1.0;
+      ro.lines = strings;
+      for (std::size_t i = 0; i < nb; ++i)
+        for (const Eigen::Vector3d& y : world.body(i).payload_positions()) ro.points.push_back(y);
+      for (const PlaneCollider& p : scene.colliders.planes) ro.planes.emplace_back(p.point, p.normal);
+      collider_lines(world.body(0).colliders(), ro.lines);
       const fs::path png = fs::path(options.out_dir) / (FrameWriter::frame_stem(s.frames - 1) + ".png");
       render_png(png.string(), X, F, &strain, ro);
     }
@@ -226,6 +242,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
       s.drag_requests += b.drag_requests();
       s.drag_evaluations += b.drag_evaluations();
       s.halved_steps += b.implicit_halved_steps();
+      detail::add_contact(s, b);
     }
     if (any_popped() && s.status == "completed") s.status = "popped";
     if (s.status == "interrupted") s.message = "interrupted by a signal after " + std::to_string(world.steps()) + " steps";
@@ -233,6 +250,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
     s.simulated_time = world.time();
     s.max_exchange_substeps = world.max_exchange_substeps();
     s.max_exchange_number = world.max_exchange_number();
+    s.bodies_pass_through = world.size() > 1 && !world.body_contact();
     s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     if (!series_lost) {
       series_file.write(series);

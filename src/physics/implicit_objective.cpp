@@ -240,7 +240,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
   // of positions), so a balloon that rises or drifts keeps it too. Newton's convergence test is
   // on the true gradient, so only the iteration count can change (level 5 at dt 1/240: 12% less
   // time per step for 8% more Newton iterations).
-  if (Xl_.rows() == n && n > 0) {
+  if (Xl_.rows() == n && n > 0 && contact_blocks_ == nullptr) {
     const double limit = 1e-3 * min_rest_;
     const double* x = X.data();
     const double* xl = Xl_.data();
@@ -310,6 +310,7 @@ void ImplicitObjective::linearize(const Vertices& X) {
           for (int c = 0; c < 3; ++c) b[3 * r2 + c] += face_hessians_[f](3 * v + r2, 3 * v + c);
       }
   }
+  if (contact_blocks_ != nullptr) blocks_ += *contact_blocks_;
   if (gas_) {
     grad_lin_.setZero(n, 3);
     const double V =

@@ -83,6 +83,12 @@ class ImplicitObjective final : public Objective {
   double value(const Vertices& X) override { return gradient(X, scratch_); }
   double gradient(const Vertices& X, Vertices& G) override;
   void linearize(const Vertices& X) override;
+  /// Contact's 3x3 Hessian blocks per vertex (#V by 9, row-major blocks; contact_objective.hpp),
+  /// added to the preconditioner's diagonal blocks at the next linearize(), which then takes a
+  /// full linearisation (no chord step); null: none. The matrix must stay in place until then.
+  void set_contact_blocks(const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>* blocks) {
+    contact_blocks_ = blocks;
+  }
   /// Drops the kept linearisation (after a failed solve: the point it was taken at is no guide).
   void forget_linearization() { Xl_.resize(0, 3); }
   void hessian_times(const Vertices& P, Vertices& out) override;
@@ -168,6 +174,7 @@ class ImplicitObjective final : public Objective {
   double amg_h_ = 0;
   long amg_since_products_ = 0;
   MembraneSurvey membrane_survey_;
+  const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>* contact_blocks_ = nullptr;
 };
 
 }  // namespace balloon

@@ -70,11 +70,12 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
   const Eigen::Vector3d v_mean_from = bdf2 ? Eigen::Vector3d(V_from.transpose() * env_.weight) : v_mean;
   ImplicitDissipation dissipation;
   dissipation.air = opt_.air_damping;
-  dissipation.wind = envr_.wind;
+  const Eigen::Vector3d wind = envr_.wind_at(time_ + h);  // the air at the step's end (backward)
+  dissipation.wind = wind;
   Eigen::Vector3d drag_n = Eigen::Vector3d::Zero();  // the drag at v_n (for the tolerance's scale)
   double kd_n = 0;                                   // k_d at x_n
   if (envr_.drag_coefficient > 0 && drag_) {
-    const Eigen::Vector3d u_n = v_mean - envr_.wind;
+    const Eigen::Vector3d u_n = v_mean - wind;
     const double m_total = env_.total_mass + (popped() ? 0.0 : gas_.mass());
     const Eigen::Vector3d u_pred = u_n + (h / m_total) * f_ext;
     const Eigen::Vector3d dir = u_n.squaredNorm() > 0 ? u_n : u_pred;
@@ -144,7 +145,7 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
     Eigen::Vector3d V = v_hat;
     if (air > 0 || dissipation.drag > 0) {
       for (int it = 0; it < 30; ++it) {
-        const Eigen::Vector3d u = V - envr_.wind;
+        const Eigen::Vector3d u = V - wind;
         const double speed = u.norm();
         const Eigen::Vector3d R =
             (m_total / hh) * (V - v_hat) + air * m_total * V + 0.5 * dissipation.drag * speed * u;
@@ -167,14 +168,51 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
         xs[q] = xt[q] + shift(c) + (air > 0 ? hh * relative * (v[q] - v_mean_from(c)) : 0.0);
       }
   }
-  NewtonResult r = minimize_newton(w.objective, w.X, no, &w.newton);
+  // With colliders or a rig, the world's terms wrap the objective (world_objective.hpp): the
+  // unknowns are the envelope's, then the rig's particles. The start must be reachable from x_n
+  // without crossing a surface: it is pulled back along x_n -> start to where the collision
+  // check allows.
+  const bool contact = contact_on();
+  if (contact) prepare_mesh_contact(w.world.mesh_contact());
+  const bool rigged = !rig_.empty();
+  const bool world = contact || rigged;
+  Vertices& unknowns = rigged ? w.X_ext : w.X;
+  const Vertices& x_start = rigged ? w.xn_ext : X_;
+  if (rigged) {
+    // x̃ = x + h v + h² g for every particle (payload drag implicit, as a dissipation potential)
+    const Eigen::Index np = P_.rows();
+    rig_.x_tilde.resize(np, 3);
+    for (Eigen::Index p = 0; p < np; ++p)
+      rig_.x_tilde.row(p) = P_.row(p) + hh * PV_.row(p) + (hh * hh) * envr_.gravity.transpose();
+    for (std::size_t p = 0; p < payload_row_.size(); ++p) {
+      const Payload& y = rigging_.payloads[p];
+      const double rho = envr_.ambient.at(P_(payload_row_[p], 2)).density;
+      rig_.drag(payload_row_[p]) = y.drag_coefficient * rho * y.area;
+    }
+    rig_.wind = wind;
+    w.xn_ext.resize(n + np, 3);
+    w.xn_ext.topRows(n) = X_;
+    w.xn_ext.bottomRows(np) = P_;
+    w.X_ext.resize(n + np, 3);
+    w.X_ext.topRows(n) = w.X;
+    w.X_ext.bottomRows(np) = rig_.x_tilde;
+  }
+  if (world) {
+    w.world.begin_step(n, &colliders_, contact_report_.distance, contact_report_.stiffness,
+                       rigged ? &rig_ : nullptr, x_start, rigged ? w.xn_ext : X_from, hh);
+    w.start_shift = unknowns - x_start;
+    const double t = w.world.max_step(x_start, w.start_shift);
+    if (t < 1.0) unknowns = x_start + t * w.start_shift;
+  }
+  Objective& objective = world ? static_cast<Objective&>(w.world) : w.objective;
+  NewtonResult r = minimize_newton(objective, unknowns, no, &w.newton);
   // A Gent membrane's energy is infinite past its limit: a start predicted beyond it (a fast
   // envelope heading into the wall) leaves Newton nowhere to go (it stops at once with a
   // gradient that is not finite), so the step is solved again from x_n, which is inside.
   // (Only on that failure: a normal step pays nothing for it.)
   if (!r.converged && r.iterations == 0 && !std::isfinite(r.gradient_norm) && env_.membrane) {
-    w.X = X_;
-    r = minimize_newton(w.objective, w.X, no, &w.newton);
+    unknowns = x_start;
+    r = minimize_newton(objective, unknowns, no, &w.newton);
   }
   newton_iterations_ += r.iterations;
   cg_iterations_ += r.cg_iterations;
@@ -184,6 +222,18 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
     *failure = "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) +
                " N after " + std::to_string(r.iterations) + " iterations)";
     return false;
+  }
+  if (contact) {
+    double gap = 0;
+    w.world.report(unknowns, contact_report_.force, gap, contact_report_.active);
+    contact_report_.min_distance = std::min(contact_report_.min_distance, gap);
+  }
+  if (rigged) {
+    // the particles' new state; the envelope's rows go to w.X as without a rig
+    const Eigen::Index np = P_.rows();
+    PV_ = (w.X_ext.bottomRows(np) - P_) / hh;
+    P_ = w.X_ext.bottomRows(np);
+    w.X = w.X_ext.topRows(n);
   }
   if (keep_history) {
     // the history for the next step: x_n, v_n and what the step took at x_n

@@ -148,7 +148,7 @@ NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& o, 
       p *= scale;
       slope *= scale;
     }
-    double alpha = 1.0;
+    double alpha = f.max_step(X, p);
     bool accepted = false;
     for (int ls = 0; ls < 40; ++ls) {
       Xt.resize(X.rows(), 3);

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <thread>
@@ -34,6 +35,8 @@ Simulation::Impl::Impl(EnvelopeModel envelope, Gas gas, Environment environment,
   if (opt_.inflow > 0 && gas_.law == Gas::Law::Adiabatic)
     throw InvalidInput("an inflow needs an isothermal gas (the adiabatic law holds for a fixed amount)");
   if (!(gas_.moles > 0)) throw InvalidInput("the envelope holds no gas (moles must be positive)");
+  if (!(envr_.gust_period >= 0) || !std::isfinite(envr_.gust_period) || !envr_.gust.allFinite())
+    throw InvalidInput("the gust must be finite with a period >= 0 s, got " + num(envr_.gust_period));
   if (opt_.threads < 0) throw InvalidInput("threads must be 0 (automatic) or a positive count, got " + std::to_string(opt_.threads));
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads_ = opt_.threads > 0 ? opt_.threads : (env_.rest.num_edges() >= 20000 ? hardware : 1);
@@ -78,6 +81,114 @@ int Simulation::implicit_cg_iterations() const { return impl_->cg_iterations_; }
 long Simulation::backward_euler_steps() const { return impl_->implicit_ ? impl_->implicit_->backward_euler : 0; }
 long Simulation::implicit_halved_steps() const { return impl_->halved_steps_; }
 void Simulation::set_state(const Vertices& X, const Vertices& Vel) { impl_->set_state(X, Vel); }
+void Simulation::set_colliders(Colliders colliders) { impl_->set_colliders(std::move(colliders)); }
+const ContactReport& Simulation::contact_report() const { return impl_->contact_report_; }
+const Colliders& Simulation::colliders() const { return impl_->colliders_; }
+
+void Simulation::set_contact_neighbours(std::vector<const Simulation*> others) {
+  impl_->set_contact_neighbours(std::move(others));
+}
+
+void Simulation::Impl::contact_scale() {
+  const ContactOptions& o = colliders_.options;
+  const Vertices& R = env_.rest.V();
+  const double diagonal = (R.colwise().maxCoeff() - R.colwise().minCoeff()).norm();
+  contact_report_.distance = o.distance > 0 ? o.distance : 1e-3 * diagonal;
+  // κ: a tenth of the vertices carry the larger of the weight and the buoyancy at d̂/2
+  // (b′(d̂/2) = −1.19 d̂), unless given; the weight at standard gravity at least, so that a
+  // scene without gravity still gets a barrier that stops a collision in a few steps
+  const double weight = (env_.total_mass + gas_.mass()) * std::max(envr_.gravity.norm(), kStandardGravity);
+  const double lift = envr_.buoyancy ? envr_.ambient.at(mass_centroid(X_).z()).density *
+                                           enclosed_volume(X_, env_.rest.F()) * envr_.gravity.norm()
+                                     : 0.0;
+  const double load = std::max({weight, lift, 1e-12});
+  contact_report_.stiffness =
+      o.stiffness > 0 ? o.stiffness : 10.0 * load / (static_cast<double>(X_.rows()) * 1.19 * contact_report_.distance);
+}
+
+std::vector<std::string> Simulation::Impl::surface_names() const {
+  std::vector<std::string> names;
+  for (std::size_t m = 0; m < collider_meshes_.size(); ++m)
+    names.push_back("collider " + std::to_string(colliders_.planes.size() + m) + " ('" + colliders_.meshes[m].name + "')");
+  for (std::size_t b = 0; b < neighbours_.size(); ++b) names.push_back("another body (neighbour " + std::to_string(b) + ")");
+  return names;
+}
+
+void Simulation::Impl::prepare_mesh_contact(detail::MeshContact& mc) {
+  std::vector<detail::ContactSurface> surfaces;
+  for (std::size_t m = 0; m < collider_meshes_.size(); ++m) {
+    detail::ContactSurface s;
+    s.V = &collider_meshes_[m].V();
+    s.F = &collider_meshes_[m].F();
+    s.E = &collider_meshes_[m].edges();
+    s.friction = colliders_.meshes[m].friction;
+    s.collider = static_cast<int>(colliders_.planes.size() + m);
+    surfaces.push_back(s);
+  }
+  for (const Simulation* other : neighbours_) {
+    detail::ContactSurface s;
+    s.V = &other->positions();
+    s.F = &other->envelope().rest.F();
+    s.E = &other->envelope().rest.edges();
+    s.friction = colliders_.options.body_friction;
+    surfaces.push_back(s);
+  }
+  const bool self = colliders_.options.self && contact_on();
+  mc.set_envelope(env_.rest.F(), env_.rest.edges(), env_.rest.V(), self, colliders_.options.body_friction);
+  mc.set_surfaces(std::move(surfaces));
+}
+
+void Simulation::Impl::set_contact_neighbours(std::vector<const Simulation*> others) {
+  if (!others.empty() && !is_implicit(opt_.integrator))
+    throw InvalidInput("contact between bodies needs an implicit integrator: " + integrator_name(opt_.integrator) +
+                       " has no line search to keep a step from crossing a surface; set solver.integrator to "
+                       "implicit_euler (or bdf2), or contact.bodies to false");
+  for (const Simulation* o : others)
+    if (o == nullptr || o->impl_.get() == this) throw InvalidInput("set_contact_neighbours: a neighbour is null or the body itself");
+  neighbours_ = std::move(others);
+  if (contact_report_.distance <= 0 && contact_on()) contact_scale();
+  if (!neighbours_.empty()) {
+    if (!implicit_) implicit_ = std::make_unique<detail::ImplicitWorkspace>();
+    detail::MeshContact& mc = implicit_->world.mesh_contact();
+    prepare_mesh_contact(mc);
+    mc.check_clear(X_, surface_names());
+  }
+}
+
+void Simulation::Impl::set_colliders(Colliders colliders) {
+  validate_colliders(colliders);
+  ContactReport report;
+  std::vector<TriMesh> meshes;
+  if (!colliders.empty()) {
+    if (!is_implicit(opt_.integrator))
+      throw InvalidInput("colliders need an implicit integrator: " + integrator_name(opt_.integrator) +
+                         " has no line search to keep a step from crossing a surface; set solver.integrator to "
+                         "implicit_euler (or bdf2)");
+    report.force.assign(colliders.size(), Eigen::Vector3d::Zero());
+    for (std::size_t c = 0; c < colliders.planes.size(); ++c) {
+      const PlaneCollider& p = colliders.planes[c];
+      for (Eigen::Index i = 0; i < X_.rows(); ++i) {
+        const double d = p.normal.dot(X_.row(i).transpose() - p.point);
+        if (!(d > 0))
+          throw InvalidInput("the envelope starts on the wrong side of collider " + std::to_string(c) +
+                             (p.name.empty() ? "" : " ('" + p.name + "')") + ": vertex " + std::to_string(i) +
+                             " is " + num(-d) + " m behind the plane; move the envelope's position or the plane");
+        report.min_distance = std::min(report.min_distance, d);
+      }
+    }
+    for (const MeshCollider& m : colliders.meshes) meshes.emplace_back(m.V, m.F);
+  }
+  colliders_ = std::move(colliders);
+  collider_meshes_ = std::move(meshes);
+  contact_report_ = std::move(report);
+  if (contact_on()) contact_scale();
+  if (!collider_meshes_.empty()) {
+    if (!implicit_) implicit_ = std::make_unique<detail::ImplicitWorkspace>();
+    detail::MeshContact& mc = implicit_->world.mesh_contact();
+    prepare_mesh_contact(mc);
+    mc.check_clear(X_, surface_names());
+  }
+}
 void Simulation::set_moles(double moles) { impl_->set_moles(moles); }
 
 void Simulation::Impl::set_drag_area(std::unique_ptr<DragAreaMethod> method) { drag_ = std::move(method); }
@@ -142,7 +253,7 @@ Eigen::Vector3d Simulation::Impl::whole_force(const Vertices& X, const Eigen::Ve
   // F = (M + m_gas) g − ρ_air V g + ½ ρ_air C_d A⊥ |u| (−u), u = v − wind: on the whole balloon.
   const AirState air = envr_.ambient.at(centroid.z());
   Eigen::Vector3d whole = gravity_buoyancy(air.density, V);
-  const Eigen::Vector3d u = velocity - envr_.wind;
+  const Eigen::Vector3d u = velocity - envr_.wind_at(time_);
   if (envr_.drag_coefficient > 0 && u.squaredNorm() > 0 && drag_) {
     last_drag_area_ = drag_->area(X, env_.rest.F(), u.normalized(), V);
     whole += drag_force(envr_.drag_coefficient, air.density, u, last_drag_area_);
@@ -383,7 +494,28 @@ Diagnostics Simulation::Impl::diagnostics() const {
   }
   Potential U(env_, popped() ? nullptr : &gas_, p_amb);
   d.potential = U.energy(X_);
-  d.energy = d.kinetic + d.potential + d.gravity_energy;
+  if (!colliders_.planes.empty()) {
+    // κ Σ b(d) over the vertices within d̂ of a plane (the meshes' share is left out here)
+    for (const PlaneCollider& p : colliders_.planes)
+      for (Eigen::Index i = 0; i < X_.rows(); ++i)
+        d.contact_energy += contact_report_.stiffness *
+                            detail::plane_barrier(p.normal.dot(X_.row(i).transpose() - p.point), contact_report_.distance);
+  }
+  if (!rig_.empty()) {
+    // ½ m |v|² − m g·x of every particle, ½ k (ℓ − L)² of every stretched segment
+    const Eigen::Index nv = X_.rows();
+    for (Eigen::Index p = 0; p < P_.rows(); ++p)
+      d.rig_energy += 0.5 * rig_.mass(p) * PV_.row(p).squaredNorm() - rig_.mass(p) * envr_.gravity.dot(P_.row(p).transpose());
+    auto at = [&](int id) -> Eigen::Vector3d {
+      if (id < 0) return rig_.anchors.row(-1 - id).transpose();
+      return id < nv ? Eigen::Vector3d(X_.row(id).transpose()) : Eigen::Vector3d(P_.row(id - nv).transpose());
+    };
+    for (const detail::StringSegment& sg : rig_.segments) {
+      const double l = (at(sg.b) - at(sg.a)).norm();
+      if (l > sg.rest) d.rig_energy += 0.5 * sg.stiffness * (l - sg.rest) * (l - sg.rest);
+    }
+  }
+  d.energy = d.kinetic + d.potential + d.gravity_energy + d.contact_energy + d.rig_energy;
   return d;
 }
 

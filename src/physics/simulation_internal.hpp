@@ -10,6 +10,7 @@
 #include "balloon/physics/simulation.hpp"
 #include "physics/membrane_pass.hpp"
 #include "physics/forces.hpp"
+#include "physics/world_objective.hpp"
 #include "physics/implicit_objective.hpp"
 
 namespace balloon {
@@ -33,8 +34,10 @@ namespace detail {
 /// What the implicit step keeps between steps: the objective's caches and Newton's buffers.
 struct ImplicitWorkspace {
   ImplicitObjective objective;
+  WorldObjective world{objective};  // used only with colliders or a rig
+  Vertices xn_ext, X_ext;            // with a rig: x_n and Newton's unknowns, envelope then particles
   NewtonWorkspace newton;
-  Vertices x_tilde, X;
+  Vertices x_tilde, X, start_shift;
   // the last step's check: volume at X_ (valid while steps_state_ == volume_state), finiteness,
   // kinetic energy relative to the centroid
   double volume = 0, internal = 0;
@@ -96,6 +99,26 @@ class Simulation::Impl {
   Eigen::Vector3d mass_centroid(const Vertices& X) const;
 
   std::unique_ptr<detail::ImplicitWorkspace> implicit_;  // the implicit step's caches and buffers
+  void set_colliders(Colliders colliders);
+  void set_rigging(Rigging rigging);
+  Rigging rigging_;                // as given (empty: none)
+  detail::StepRig rig_;            // its particles' masses, the segments and anchors; per step x̃, drag
+  Vertices P_, PV_;                // the particles' positions and velocities (#P by 3): payloads, then joints
+  std::vector<int> payload_row_;   // per payload its particle
+  std::vector<std::vector<int>> tether_nodes_;  // per tether: vertex, joints (nv + p), end (nv + p or −1 − a)
+  void set_contact_neighbours(std::vector<const Simulation*> others);
+  /// d̂ and κ into contact_report_ (from the options, or the defaults) when contact is on.
+  void contact_scale();
+  /// Whether the implicit step takes contact: colliders, or neighbours.
+  bool contact_on() const { return !colliders_.empty() || !neighbours_.empty(); }
+  /// Hands the mesh contact its surfaces for the next step (mesh colliders, neighbours as they
+  /// stand) and its envelope.
+  void prepare_mesh_contact(detail::MeshContact& mc);
+  std::vector<std::string> surface_names() const;  // the mesh contact's surfaces, for messages
+  Colliders colliders_;            // empty: no contact with colliders (its options hold anyway)
+  std::vector<TriMesh> collider_meshes_;  // the mesh colliders' topology
+  std::vector<const Simulation*> neighbours_;  // other bodies not to pass through
+  ContactReport contact_report_;   // d̂, κ, the last step's forces, the smallest distance
   EnvelopeModel env_;
   Gas gas_;
   Environment envr_;

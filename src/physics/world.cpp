@@ -140,4 +140,18 @@ void World::exchange(double t0, double dt) {
   max_substeps_ = std::max(max_substeps_, m);
 }
 
+void World::enable_body_contact() {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
+    std::vector<const Simulation*> others;
+    for (std::size_t j = 0; j < bodies_.size(); ++j)
+      if (j != i) others.push_back(&bodies_[j]);
+    try {
+      bodies_[i].set_contact_neighbours(std::move(others));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("body " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  body_contact_ = true;
+}
+
 }  // namespace balloon

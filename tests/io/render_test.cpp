@@ -67,7 +67,7 @@ TEST_CASE("A rendered sphere covers pi r^2 of the picture and colours by strain"
   REQUIRE(read_png(path, w, h, px));
   CHECK(w == 500);
   std::remove(path.c_str());
-  CHECK_THROWS_AS(render_png(path, X, rest.F(), &strain, RenderOptions{8, 8}), InvalidInput);
+  CHECK_THROWS_AS(render_png(path, X, rest.F(), &strain, [] { RenderOptions tiny; tiny.width = tiny.height = 8; return tiny; }()), InvalidInput);
   CHECK_FALSE(std::filesystem::exists(path));
 }
 
@@ -104,4 +104,44 @@ TEST_CASE("The colour bar's labels are distinct round numbers for any range (0 t
   }
   CHECK_THROWS_AS(colour_bar_ticks(0.0), InvalidInput);
   CHECK_THROWS_AS(colour_bar_ticks(std::nan("")), InvalidInput);
+}
+
+TEST_CASE("A floor plane shows below a sphere and not above it and a tether line is drawn where nothing hides it", "[render]") {
+  // Looking along +y at a unit sphere with a floor at z = -1: the lower half of the picture
+  // (below the sphere) is floor, the upper half backdrop. A line from the sphere's side to far
+  // out is dark where it crosses the backdrop; a line behind the sphere is hidden by it.
+  const TriMesh m = icosphere(3, 1.0);
+  const std::string path = "/tmp/balloon_render_plane_" + std::to_string(::getpid()) + ".png";
+  RenderOptions o;
+  o.width = o.height = 300;
+  o.legend = false;
+  o.view = Eigen::Vector3d(0, 1, -0.2);
+  o.fit_all = false;
+  o.planes.emplace_back(Eigen::Vector3d(0, 0, -1.0), Eigen::Vector3d(0, 0, 1));
+  Vertices side(2, 3), hidden(2, 3);
+  side << 1.0, 0, 0.5, 1.0, 0, 0.5;
+  side(1, 0) = 5.0;  // to the right, at z = 0.5 (above the floor)
+  hidden << 0, 3.0, 0, 0, 3.0, 0.3;  // behind the sphere (farther along the view), short
+  o.lines = {side, hidden};
+  render_png(path, m.V(), m.F(), nullptr, o);
+  int w = 0, h = 0;
+  std::vector<unsigned char> px;
+  REQUIRE(read_png(path, w, h, px));
+  auto at = [&](int x, int y) { return px[(static_cast<size_t>(y) * w + x) * 3]; };
+  auto backdrop = [&](int x, int y) { return at(x, y) >= 235; };
+  // the bottom corners are floor (chequer greys below 235), the top corners backdrop
+  CHECK_FALSE(backdrop(5, h - 5));
+  CHECK_FALSE(backdrop(w - 5, h - 5));
+  CHECK(backdrop(5, 5));
+  CHECK(backdrop(w - 5, 5));
+  // the side line: some dark pixels right of the sphere, above the centre
+  long dark = 0;
+  for (int y = 0; y < h / 2; ++y)
+    for (int x = w - 40; x < w; ++x) dark += at(x, y) < 60;
+  CHECK(dark > 0);
+  // the hidden line is behind the sphere's centre: the centre pixel is the sphere's shade
+  CHECK(at(w / 2, h / 2) > 60);
+  std::remove(path.c_str());
+  o.planes.emplace_back(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  CHECK_THROWS_AS(render_png(path, m.V(), m.F(), nullptr, o), InvalidInput);
 }

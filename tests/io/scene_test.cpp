@@ -495,3 +495,86 @@ TEST_CASE("An implicit step whose Newton solve fails at h is taken as two steps 
   while (a.time() < 0.06 - 1e-9) a.step();
   CHECK(a.diagnostics().volume > 0);
 }
+
+TEST_CASE("Colliders tethers and payloads are read and bad ones are refused naming the key", "[scene][contact]") {
+  const std::string ok = R"({
+    "solver": {"integrator": "implicit_euler", "dt": 0.01},
+    "colliders": [{"name": "floor", "plane": {"point": [0, 0, -1], "normal": [0, 0, 2]}, "friction": 0.4},
+                  {"name": "crate", "box": {"min": [1, 1, -1], "max": [2, 2, 0], "open_top": true}}],
+    "contact": {"distance": 0.001, "self": false, "body_friction": 0.2},
+    "payloads": [{"name": "card", "mass": 0.01, "cd": 1.0, "area": 0.01, "position": [0, 0, -0.5]}],
+    "tethers": [{"attach": "bottom", "to": {"payload": 0}, "length": 0.5, "mass": 0.001, "segments": 4, "stiffness": 50},
+                {"attach": 3, "to": {"anchor": [0, 0, -1]}, "length": 1.2}]
+  })";
+  const Scene s = parse_scene(ok, "world.json");
+  REQUIRE(s.colliders.planes.size() == 1);
+  CHECK(s.colliders.planes[0].normal.isApprox(Eigen::Vector3d::UnitZ()));  // made unit
+  CHECK(s.colliders.planes[0].friction == 0.4);
+  REQUIRE(s.collider_specs.size() == 2);
+  const Colliders c = scene_colliders(s);
+  REQUIRE(c.meshes.size() == 1);
+  CHECK(c.meshes[0].F.rows() == 10);  // a box without its top
+  CHECK(s.colliders.options.distance == 0.001);
+  CHECK_FALSE(s.colliders.options.self);
+  REQUIRE(s.tethers.size() == 2);
+  CHECK(s.tethers[0].vertex == -1);
+  CHECK(s.tethers[0].tether.to == Tether::End::Payload);
+  CHECK(s.tethers[1].vertex == 3);
+  CHECK(s.tethers[1].tether.segments == 1);
+  CHECK(s.payloads.at(0).mass == 0.01);
+  // printed and read back: the same scene
+  CHECK(scene_to_json(parse_scene(scene_to_json(s), "again.json")) == scene_to_json(s));
+
+  CHECK_THAT(refusal(R"({"solver": {"integrator": "symplectic_euler"}, "colliders": [{"plane": {"normal": [0, 0, 1]}}]})"),
+             Catch::Contains("'colliders' need an implicit integrator"));
+  const std::string implicit = R"("solver": {"integrator": "implicit_euler"})";
+  CHECK_THAT(refusal("{" + implicit + R"(, "colliders": [{"plane": {"normal": [0, 0, 0]}}]})"),
+             Catch::Contains("'colliders[0].plane.normal' must be a non-zero vector"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "colliders": [{"name": "x"}]})"), Catch::Contains("'colliders[0]' needs its shape"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "colliders": [{"box": {"min": [0, 0, 0], "max": [1, 0, 1]}}]})"),
+             Catch::Contains("'colliders[0].box.max' must exceed 'min'"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "colliders": [{"plane": {"normal": [0, 0, 1]}, "friction": -1}]})"),
+             Catch::Contains("'colliders[0].friction' must be >= 0"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "colliders": [{"plane": {"normal": [0, 0, 1]}, "stiff": 1}]})"),
+             Catch::Contains("'colliders[0].stiff' is not a known key"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"anchor": [0, 0, 0]}}]})"),
+             Catch::Contains("'tethers[0].length' is missing"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"payload": 0}, "length": 1}]})"),
+             Catch::Contains("'tethers[0].to.payload' names payload 0, but the scene has 0"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"anchor": [0, 0, 0], "payload": 0}, "length": 1}]})"),
+             Catch::Contains("must name one end"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"attach": "top", "to": {"anchor": [0, 0, 0]}, "length": 1}]})"),
+             Catch::Contains("'tethers[0].attach' must be a vertex index or \"bottom\""));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"body": 2, "to": {"anchor": [0, 0, 0]}, "length": 1}]})"),
+             Catch::Contains("'tethers[0].body' names body 2"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"body": 1}, "length": 1}]})"),
+             Catch::Contains("not supported yet"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"anchor": [0, 0, 0]}, "length": 1, "mass": 0.1, "segments": 1}]})"),
+             Catch::Contains("'tethers[0].segments' must be at least 2"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "payloads": [{"mass": 1, "position": [0, 0, 0]}]})"),
+             Catch::Contains("held by no tether"));
+  CHECK_THAT(refusal("{" + implicit + R"(, "payloads": [{"position": [0, 0, 0]}], "tethers": [{"to": {"payload": 0}, "length": 1}]})"),
+             Catch::Contains("'payloads[0].mass' is missing"));
+  CHECK_THAT(refusal(R"({"solver": {"integrator": "bdf2"}, "tethers": [{"to": {"anchor": [0, 0, 0]}, "length": 1}]})"),
+             Catch::Contains("'tethers' need 'solver.integrator' \"implicit_euler\""));
+  CHECK_THAT(refusal(R"({"world": {"gust": [1, 0, 0]}})"), Catch::Contains("'world.gust_period' must be > 0"));
+}
+
+TEST_CASE("A scene whose envelope starts inside a box collider or behind a plane is refused before it runs", "[scene][contact]") {
+  RunOptions o;
+  o.out_dir = (fs::temp_directory_path() / ("balloon_contact_refused_" + std::to_string(::getpid()))).string();
+  const std::string inside = R"({"solver": {"integrator": "implicit_euler", "duration": 0.01},
+    "envelope": {"mesh": "icosphere:2", "position": [0, 0, 0]},
+    "colliders": [{"name": "crate", "box": {"min": [-0.1, -0.1, -0.1], "max": [0.1, 0.1, 0.1]}}]})";
+  CHECK_THROWS_WITH(run_scene(parse_scene(inside, "inside.json"), o),
+                    Catch::Contains("starts intersecting collider 0 ('crate')") && Catch::Contains("move the envelope's position"));
+  const std::string behind = R"({"solver": {"integrator": "implicit_euler", "duration": 0.01},
+    "colliders": [{"name": "floor", "plane": {"point": [0, 0, 0], "normal": [0, 0, 1]}}]})";
+  CHECK_THROWS_WITH(run_scene(parse_scene(behind, "behind.json"), o), Catch::Contains("wrong side of collider 0 ('floor')"));
+  Scene tol = parse_scene(R"({"solver": {"integrator": "implicit_euler", "duration": 0.01},
+    "colliders": [{"plane": {"point": [0, 0, -1], "normal": [0, 0, 1]}}]})", "tolerance.json");
+  tol.tolerance = 0.05;  // as --tolerance sets it
+  CHECK_THROWS_WITH(run_scene(tol, o), Catch::Contains("does not choose the model of a scene with colliders"));
+  CHECK_FALSE(fs::exists(fs::path(o.out_dir) / "summary.json"));  // nothing half-written
+  fs::remove_all(o.out_dir);
+}

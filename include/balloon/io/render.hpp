@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "balloon/geometry/tri_mesh.hpp"
@@ -22,6 +23,16 @@ struct RenderOptions {
   double strain_max = 0.0;
   /// Draw the colour bar with its scale.
   bool legend = true;
+  /// Polylines drawn as dark lines where nothing nearer hides them (tethers; each #points by 3), m.
+  std::vector<Vertices> lines;
+  /// Points drawn as dark squares where nothing nearer hides them (payloads), m.
+  std::vector<Eigen::Vector3d> points;
+  /// Planes (a point and a normal each) drawn as a chequered ground where a pixel's ray meets
+  /// one before the envelope (floors, ceilings, walls), squares of a third of the picture's
+  /// radius, within twice that radius of the picture's centre.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> planes;
+  /// The picture is fitted to the envelope, the lines and the points (false: to the envelope).
+  bool fit_all = true;
 };
 
 /// The colour scale of the pictures (and of GLB frames' vertex colours): viridis-like, dark blue

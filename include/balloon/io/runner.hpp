@@ -74,6 +74,16 @@ struct RunSummary {
   double initial_moles = 0;     ///< several bodies: the total moles at the start
   int max_exchange_substeps = 0;  ///< several bodies: most substeps an exchange took
   double max_exchange_number = 0;  ///< several bodies: largest G dt Σ RT/V (World::max_exchange_number)
+  /// With colliders: each collider's name and the force its contacts put on the envelopes at
+  /// the end (N, summed over bodies), the smallest envelope–collider distance seen over the run
+  /// (m), and the barrier's d̂ (m) and κ (N/m, body 0's).
+  bool contact = false;  ///< contact was on (colliders, or bodies touching)
+  /// Several bodies that pass through each other (contact.bodies false, or an explicit
+  /// integrator, which has no contact).
+  bool bodies_pass_through = false;
+  std::vector<std::string> collider_names;
+  std::vector<Eigen::Vector3d> collider_forces;
+  double min_distance = 0, contact_distance = 0, contact_stiffness = 0;
 };
 
 /// The gas of a scene for its envelope: the fill (overpressure at the rest volume, or moles),
@@ -82,9 +92,11 @@ struct RunSummary {
 Gas scene_gas(const Scene& scene, const EnvelopeModel& env);
 
 /// The scene's simulation, with its drag-area method (for "auto": the projection where it agrees
-/// with the silhouette at rest, else the silhouette; the reason goes to *drag_reason).
+/// with the silhouette at rest, else the silhouette; the reason goes to *drag_reason), its
+/// colliders (`colliders`, or when null scene_colliders(scene): mesh files are read then) and
+/// its strings and payloads.
 Simulation make_scene_simulation(const Scene& scene, const EnvelopeModel& env, const Gas& gas,
-                                 std::string* drag_reason = nullptr);
+                                 std::string* drag_reason = nullptr, const Colliders* colliders = nullptr);
 
 /// A one-body scene's simulation at its start, set up as run_scene sets it up: scene_mesh,
 /// scene_envelope, scene_gas and the drag-area method above, with the model the scene names

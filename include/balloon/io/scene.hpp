@@ -11,6 +11,8 @@
 #include "balloon/io/frame_format.hpp"
 #include "balloon/io/import.hpp"
 #include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/contact.hpp"
+#include "balloon/physics/tether.hpp"
 #include "balloon/physics/envelope.hpp"
 #include "balloon/physics/gas.hpp"
 #include "balloon/physics/simulation.hpp"
@@ -88,6 +90,33 @@ struct Scene {
   std::vector<Body> bodies;
   /// Gas connections between bodies (indices into `bodies`), checked when parsed.
   std::vector<GasConnection> connections;
+  /// Static colliders (`colliders: [...]`) and the barrier's settings (`contact: {...}`); every
+  /// body touches every collider. Needs an implicit integrator.
+  Colliders colliders;
+  /// Each collider as the scene gave it, in its order (for --print-scene and for the mesh
+  /// files, which scene_colliders() loads: `colliders` holds the planes and boxes only).
+  struct ColliderSpec {
+    enum class Kind { Plane, Box, Mesh } kind = Kind::Plane;
+    std::string name;
+    double friction = 0.0;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::UnitZ();  ///< plane
+    Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Ones();        ///< box
+    bool open_top = false;                                                              ///< box
+    std::string file;                                                                   ///< mesh
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();                                 ///< mesh
+    double scale = 1.0;                                                                 ///< mesh
+  };
+  std::vector<ColliderSpec> collider_specs;
+  /// A tether of the scene (`tethers: [...]`): Tether's keys, with the body it ties and its
+  /// vertex (−1: "bottom", the lowest vertex along gravity at the start), and the payload as an
+  /// index into the scene's `payloads`.
+  struct SceneTether {
+    Tether tether;    ///< vertex, payload: as below
+    int body = 0;     ///< index into bodies (0 for a one-body scene)
+    int vertex = -1;  ///< the envelope vertex, or −1 for "bottom"
+  };
+  std::vector<SceneTether> tethers;
+  std::vector<Payload> payloads;  ///< held by tethers (`payloads: [...]`)
 };
 
 /// Body i of a scene with bodies, as a one-body scene: the scene's own keys with the body's
@@ -95,6 +124,10 @@ struct Scene {
 /// For a scene without bodies and i = 0, the scene itself. Throws InvalidInput for i out of range.
 Scene body_scene(const Scene& scene, std::size_t i);
 
+/// Body i's rigging: its tethers (the "bottom" vertex resolved on `rest_positions`, #V by 3 at
+/// the start, along gravity, or −z without it) and the payloads they hold (renumbered). Throws
+/// InvalidInput for a vertex out of range.
+Rigging body_rigging(const Scene& scene, std::size_t i, const Vertices& start_positions);
 /// How many bodies a scene has: bodies.size(), or 1 for a one-body scene.
 inline std::size_t body_count(const Scene& scene) { return scene.bodies.empty() ? 1 : scene.bodies.size(); }
 
@@ -119,6 +152,12 @@ std::string scene_to_json(const Scene& scene);
 /// InvalidInput / IoError from the importer, naming the file.
 TriMesh scene_mesh(const Scene& scene, ImportReport* report = nullptr);
 
+/// The scene's colliders with its mesh files loaded (relative to the scene's folder; open
+/// meshes are fine), scaled and placed: the planes, then the boxes and meshes in the scene's
+/// order. Throws IoError / InvalidInput naming the file.
+Colliders scene_colliders(const Scene& scene);
+/// A box's surface as 12 triangles (10 with an open top, z = max), #V 8.
+MeshCollider box_collider(const Eigen::Vector3d& min, const Eigen::Vector3d& max, bool open_top);
 /// The envelope's mass in kg: envelope_mass, or material.density × thickness × rest area (m²).
 double scene_envelope_mass(const Scene& scene, double rest_area);
 

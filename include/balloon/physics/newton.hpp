@@ -32,6 +32,10 @@ struct Objective {
   /// Told when CG meets a direction d with dᵀ H d ≤ 0 (and stops there), so an objective can
   /// change how it preconditions the next Newton iteration. Does nothing by default.
   virtual void negative_curvature() {}
+  /// The largest α in (0, 1] such that the straight path X + t P, 0 ≤ t ≤ α, is admissible (for
+  /// contact: crosses no surface, by a continuous collision check). The line search starts
+  /// from it. 1 by default.
+  virtual double max_step(const Vertices& /*X*/, const Vertices& /*P*/) { return 1.0; }
 };
 
 /// Buffers of minimize_newton, kept between calls so that repeated solves (one per implicit
@@ -62,7 +66,7 @@ struct NewtonResult {
 
 /// Minimises `f` starting from X (changed in place). Each Newton step solves H p = −G by
 /// Jacobi-preconditioned CG to a relative residual min(0.5, sqrt(|G|/|G0|)) (stopping early at
-/// negative curvature), then backtracks from α = 1 (Armijo, or a smaller gradient where the
+/// negative curvature), then backtracks from α = f.max_step(X, p) ≤ 1 (Armijo, or a smaller gradient where the
 /// change in f is below rounding). Never throws for lack of convergence: the result says.
 /// `workspace`, when given, holds the buffers between calls.
 NewtonResult minimize_newton(Objective& f, Vertices& X, const NewtonOptions& options,

@@ -3,15 +3,18 @@
 /// The dynamic simulation: state, forces, integrators, inflow, popping, divergence detection.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "balloon/errors.hpp"
 #include "balloon/physics/atmosphere.hpp"
+#include "balloon/physics/contact.hpp"
 #include "balloon/physics/drag.hpp"
 #include "balloon/physics/envelope.hpp"
 #include "balloon/physics/gas.hpp"
+#include "balloon/physics/tether.hpp"
 
 namespace balloon {
 
@@ -59,6 +62,14 @@ struct Environment {
   bool buoyancy = true;                                   ///< ρ_air g V, spread over vertices by mass
   double drag_coefficient = 0.47;                         ///< C_d (sphere ≈ 0.47)
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();         ///< m/s
+  /// Gusts: the wind at time t is wind + gust sin(2π t / gust_period) (gust_period 0: steady).
+  Eigen::Vector3d gust = Eigen::Vector3d::Zero();  ///< m/s
+  double gust_period = 0.0;                        ///< s (≥ 0)
+  /// The wind at time t, m/s.
+  Eigen::Vector3d wind_at(double t) const {
+    if (!(gust_period > 0)) return wind;
+    return wind + gust * std::sin(2.0 * 3.14159265358979323846 * t / gust_period);
+  }
 };
 
 struct SimulationOptions {
@@ -102,6 +113,9 @@ struct Diagnostics {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< mass-weighted, m/s
   double drag_area = 0;            ///< A⊥ last used, m²
   double kinetic = 0, potential = 0, gravity_energy = 0, energy = 0;  ///< J
+  double contact_energy = 0;  ///< the contact barrier's κ Σ b(d), J (in `energy`; 0 without colliders)
+  /// The rig's kinetic, gravity and string energy (payloads, string joints), J (in `energy`).
+  double rig_energy = 0;
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();  ///< Σ m_i v_i (envelope + gas), kg m/s
 };
 
@@ -159,6 +173,36 @@ class Simulation {
   /// h/16: beyond that the step throws SolverDiverged.
   long implicit_halved_steps() const;
 
+  /// Gives the envelope colliders to touch (contact.hpp), replacing any before. With an empty
+  /// set, contact is off. Throws InvalidInput for invalid colliders (validate_colliders), an
+  /// explicit integrator (contact needs implicit_euler or bdf2), or a vertex that is not on a
+  /// plane's free side.
+  void set_colliders(Colliders colliders);
+  /// What contact did so far (an empty force list without colliders).
+  const ContactReport& contact_report() const;
+  /// The colliders in use (set_colliders; empty without).
+  const Colliders& colliders() const;
+  /// Other bodies this one must not pass through (a World sets them): each implicit step treats
+  /// their surfaces as they stand as obstacles, with the barrier of this body's colliders'
+  /// options (set_colliders; the defaults without). They must outlive this Simulation's steps.
+  /// Empty: none. Throws InvalidInput for an explicit integrator, or for a body that starts
+  /// intersecting one of them.
+  void set_contact_neighbours(std::vector<const Simulation*> others);
+  /// Ties the envelope to anchors and payloads (tether.hpp), replacing any rigging before; the
+  /// string joints start evenly spaced on the straight line between a tether's ends. Throws
+  /// InvalidInput for a vertex or payload index out of range, a non-positive length, stiffness
+  /// or payload mass, a negative string mass, drag coefficient or area, a string with mass and
+  /// fewer than 2 segments, a payload no tether holds, or an integrator other than
+  /// implicit_euler (the rig is solved with the envelope in its backward Euler step).
+  void set_rigging(Rigging rigging);
+  const Rigging& rigging() const;
+  /// Each payload's position and velocity, m and m/s (Rigging::payloads order).
+  std::vector<Eigen::Vector3d> payload_positions() const;
+  std::vector<Eigen::Vector3d> payload_velocities() const;
+  /// Each tether as a polyline: its envelope vertex, its joints, its end (anchor or payload), m.
+  std::vector<Vertices> tether_polylines() const;
+  /// The tension of each tether's first segment (at the envelope), N (0 when slack).
+  std::vector<double> tether_tensions() const;
   /// True when the library was built with OpenMP, so `threads` > 1 really runs in parallel.
   static bool threads_available();
 

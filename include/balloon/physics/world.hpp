@@ -14,7 +14,10 @@
 /// sum over all open connections (no overshoot), and a step that would need more than
 /// kMaxExchangeSubsteps is refused (SolverDiverged, with what to change).
 /// A body that pops loses its gas: its connections carry nothing afterwards.
-/// Bodies do not collide with each other (no contact between envelopes yet).
+/// With enable_body_contact(), bodies touch: each body's implicit step treats the others as they
+/// stand as obstacles (barrier contact, contact.hpp), so bodies stepped one after the other never
+/// cross (each step's collision check is against the others' current surfaces). Without it they
+/// pass through each other.
 
 #include <cstddef>
 #include <vector>
@@ -46,6 +49,10 @@ class World {
   /// connections open at the step's start for dt. Throws SolverDiverged when the exchange would
   /// need more than kMaxExchangeSubsteps substeps.
   void step();
+  /// Makes every body an obstacle for every other (Simulation::set_contact_neighbours). Throws
+  /// InvalidInput for an explicit integrator or bodies that start intersecting.
+  void enable_body_contact();
+  bool body_contact() const { return body_contact_; }
 
   std::size_t size() const { return bodies_.size(); }
   const Simulation& body(std::size_t i) const { return bodies_.at(i); }
@@ -79,6 +86,7 @@ class World {
   double max_number_ = 0;
   double time_ = 0;
   long steps_ = 0;
+  bool body_contact_ = false;
 };
 
 }  // namespace balloon
