@@ -131,6 +131,7 @@ add_library(balloon_physics STATIC
   src/physics/implicit_step.cpp
   src/physics/membrane.cpp
   src/physics/world.cpp
+  src/physics/joint_step.cpp
   src/physics/barrier.cpp
   src/physics/world_objective.cpp
   src/physics/tether.cpp

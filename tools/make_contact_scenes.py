@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""Writes the contact scenes scenes/bouquet.json and scenes/box_pour.json (issue 14).
+"""Writes the contact scenes scenes/bouquet.json, scenes/box_pour.json and scenes/chain.json (issue 14).
 
 bouquet: seven helium party balloons on strings of 0.9-1.3 m tied to one anchor, in a gusting
-wind; box_pour: six air-filled balloons dropped into an open box. Run from the project root:
+wind; box_pour: six air-filled balloons dropped into an open box; chain: three helium balloons
+one above the other, each tied by a string to the top of the one below, the lowest to an anchor
+on the ground, in a wind. Run from the project root:
     /usr/bin/python3 tools/make_contact_scenes.py
 """
 import json
@@ -52,11 +54,32 @@ def box_pour():
         "colliders": [{"name": "box", "box": {"min": [-0.4, -0.4, 0.0], "max": [0.4, 0.4, 0.6], "open_top": True},
                        "friction": 0.3}],
         "contact": {"body_friction": 0.3},
-        "solver": {"integrator": "implicit_euler", "dt": 0.01, "duration": 3},
+        "solver": {"integrator": "implicit_euler", "dt": 0.01, "duration": 5},
         "output": {"frame_every": 25, "series_every": 5},
     }
 
-for name, scene in [("bouquet", bouquet()), ("box_pour", box_pour())]:
+def chain():
+    bodies, tethers = [], []
+    for i in range(3):
+        bodies.append(balloon("balloon %d" % i, [0.0, 0.0, round(0.95 + 0.6 * i, 3)]))
+    tethers.append({"name": "to the ground", "body": 0, "attach": "bottom", "to": {"anchor": [0, 0, 0]},
+                    "length": 0.8, "stiffness": 200})
+    for i in (1, 2):
+        # strings between bodies, with mass: 0.5 g on 3 segments
+        tethers.append({"name": "%d to %d" % (i, i - 1), "body": i, "attach": "bottom",
+                        "to": {"body": i - 1, "attach": "top"}, "length": 0.3, "mass": 0.0005, "segments": 3,
+                        "stiffness": 200})
+    return {
+        "name": "three balloons in a chain on one anchor in a wind",
+        "bodies": bodies,
+        "tethers": tethers,
+        "world": {"wind": [1.5, 0, 0]},
+        "contact": {"body_friction": 0.2},
+        "solver": {"integrator": "implicit_euler", "dt": 0.01, "duration": 4},
+        "output": {"frame_every": 50, "series_every": 10},
+    }
+
+for name, scene in [("bouquet", bouquet()), ("box_pour", box_pour()), ("chain", chain())]:
     with open("scenes/%s.json" % name, "w") as f:
         json.dump(scene, f, indent=2)
         f.write("\n")

@@ -321,6 +321,22 @@ World make_scene_world(const Scene& scene, std::string* drag_reason) {
       throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
     }
   }
+  if (!scene.body_tethers.empty()) {
+    // strings between bodies ("bottom" and "top" on each body as it starts)
+    const Eigen::Vector3d g = scene.environment.gravity;
+    std::vector<BodyTether> ties;
+    for (const Scene::SceneBodyTether& bt : scene.body_tethers) {
+      BodyTether t = bt.tether;
+      t.vertex_a = attach_vertex(bt.vertex_a, world.body(static_cast<std::size_t>(t.a)).positions(), g);
+      t.vertex_b = attach_vertex(bt.vertex_b, world.body(static_cast<std::size_t>(t.b)).positions(), g);
+      ties.push_back(t);
+    }
+    try {
+      world.set_body_tethers(std::move(ties));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
+    }
+  }
   return world;
 }
 

@@ -497,6 +497,17 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   }
   if (const json* tethers = top.array("tethers")) {
     std::vector<long long> holder(s.payloads.size(), -1);
+    // a tether's end on an envelope: a vertex index, "bottom" (−1) or "top" (−2)
+    auto attach = [](auto& r) -> int {
+      if (r.has("attach") && r.j_string("attach")) {
+        const std::string a = r.string("attach", "bottom");
+        if (a == "bottom") return kAttachBottom;
+        if (a == "top") return kAttachTop;
+        r.fail("attach", "must be a vertex index, \"bottom\" or \"top\" (the lowest or highest vertex at the start), got \"" +
+                             printable(a, 40) + "\"");
+      }
+      return static_cast<int>(r.integer("attach", kAttachBottom, 0));
+    };
     for (size_t i = 0; i < tethers->size(); ++i) {
       Reader r = top.element("tethers", *tethers, i);
       Scene::SceneTether st;
@@ -506,20 +517,40 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         r.fail("body", "names body " + std::to_string(body) + ", but the scene has " + std::to_string(body_total) +
                            (body_total == 1 ? " body (0)" : " bodies, numbered 0.." + std::to_string(body_total - 1)));
       st.body = static_cast<int>(body);
-      if (r.has("attach") && r.j_string("attach")) {
-        const std::string a = r.string("attach", "bottom");
-        if (a != "bottom") r.fail("attach", "must be a vertex index or \"bottom\" (the lowest vertex at the start), got \"" + printable(a, 40) + "\"");
-        st.vertex = -1;
-      } else {
-        st.vertex = r.integer("attach", -1, 0);
-      }
-      if (!r.has("to")) r.fail("to", "is missing: give {\"anchor\": [x, y, z]} or {\"payload\": P}");
+      st.vertex = attach(r);
+      if (!r.has("to"))
+        r.fail("to", "is missing: give {\"anchor\": [x, y, z]}, {\"payload\": P} or {\"body\": B, \"attach\": ...}");
       Reader to = r.object("to");
       const bool anchor = to.has("anchor"), payload = to.has("payload"), other = to.has("body");
-      if (other)
-        to.fail("body", "ties two bodies together, which is not supported yet: tie each body to an anchor or to a "
-                        "payload of its own");
-      if (anchor == payload) to.fail("", "must name one end: {\"anchor\": [x, y, z]} or {\"payload\": P}");
+      if (int(anchor) + int(payload) + int(other) != 1)
+        to.fail("", "must name one end: {\"anchor\": [x, y, z]}, {\"payload\": P} or {\"body\": B, \"attach\": "
+                    "VERTEX or \"bottom\"}");
+      if (other) {
+        // a string between two bodies: solved with both (World::set_body_tethers)
+        const long long b = to.integer("body", 0, 0);
+        if (b >= body_total)
+          to.fail("body", "names body " + std::to_string(b) + ", but the scene has " + std::to_string(body_total) +
+                              (body_total == 1 ? " body (0): list the bodies under 'bodies'"
+                                               : " bodies, numbered 0.." + std::to_string(body_total - 1)));
+        if (b == body) to.fail("body", "is the tether's own body " + std::to_string(b) + ": tie it to another body");
+        Scene::SceneBodyTether bt;
+        bt.tether.name = st.tether.name;
+        bt.tether.a = static_cast<int>(body);
+        bt.tether.b = static_cast<int>(b);
+        bt.vertex_a = st.vertex;
+        bt.vertex_b = attach(to);
+        to.finish();
+        if (!r.has("length")) r.fail("length", "is missing: give the string's rest length in m");
+        bt.tether.length = r.positive("length", 1.0, "m");
+        bt.tether.mass = r.non_negative("mass", 0.0, "kg");
+        bt.tether.segments = static_cast<int>(r.integer("segments", bt.tether.mass > 0 ? 8 : 1, 1));
+        if (bt.tether.mass > 0 && bt.tether.segments < 2)
+          r.fail("segments", "must be at least 2 for a string with mass (its mass sits on the joints between segments)");
+        bt.tether.stiffness = r.positive("stiffness", bt.tether.stiffness, "N/m (the whole string's)");
+        r.finish();
+        s.body_tethers.push_back(bt);
+        continue;
+      }
       if (anchor) {
         st.tether.to = Tether::End::Anchor;
         st.tether.anchor = to.vector3("anchor", Eigen::Vector3d::Zero());
@@ -660,7 +691,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
                        integrator_name(s.solver.integrator) +
                        ": an explicit step has no line search to keep it from crossing a surface; set "
                        "solver.integrator to \"implicit_euler\" (or \"bdf2\")");
-  if (!s.tethers.empty() && s.solver.integrator != Integrator::ImplicitEuler && s.tolerance == 0)
+  if ((!s.tethers.empty() || !s.body_tethers.empty()) && s.solver.integrator != Integrator::ImplicitEuler &&
+      s.tolerance == 0)
     throw InvalidInput(printable(name) + ": 'tethers' need 'solver.integrator' \"implicit_euler\" (strings and payloads are "
                        "solved with the envelope in its backward Euler step), not " + integrator_name(s.solver.integrator));
   if (!s.tethers.empty() && s.tolerance > 0)
@@ -687,6 +719,7 @@ Scene body_scene(const Scene& scene, std::size_t i) {
   s.bodies.clear();
   s.connections.clear();
   s.tethers.clear();  // the body's own, as body 0
+  s.body_tethers.clear();  // the world's (make_scene_world)
   for (Scene::SceneTether st : scene.tethers)
     if (st.body == static_cast<int>(i)) {
       st.body = 0;
@@ -713,6 +746,12 @@ Scene body_scene(const Scene& scene, std::size_t i) {
   return s;
 }
 
+int attach_vertex(int attach, const Vertices& start, const Eigen::Vector3d& gravity) {
+  if (attach >= 0) return attach;
+  const Eigen::Vector3d down = gravity.norm() > 0 ? Eigen::Vector3d(gravity) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+  return lowest_vertex(start, attach == kAttachTop ? Eigen::Vector3d(-down) : down);
+}
+
 Rigging body_rigging(const Scene& scene, std::size_t i, const Vertices& start) {
   Rigging rig;
   std::vector<int> renumber(scene.payloads.size(), -1);
@@ -723,8 +762,7 @@ Rigging body_rigging(const Scene& scene, std::size_t i, const Vertices& start) {
       throw InvalidInput(printable(scene.name, 80) + ": tether '" + printable(t.name, 40) + "' attaches to vertex " +
                          std::to_string(st.vertex) + ", but the envelope has " + std::to_string(start.rows()) +
                          " vertices (0.." + std::to_string(start.rows() - 1) + "): give a vertex in range or \"bottom\"");
-    const Eigen::Vector3d g = scene.environment.gravity;
-    t.vertex = st.vertex >= 0 ? st.vertex : lowest_vertex(start, g.norm() > 0 ? Eigen::Vector3d(g) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ()));
+    t.vertex = attach_vertex(st.vertex, start, scene.environment.gravity);
     if (t.to == Tether::End::Payload) {
       int& k = renumber[static_cast<std::size_t>(t.payload)];
       if (k < 0) {
@@ -750,6 +788,11 @@ Scene load_scene(const std::string& path) {
   Scene s = parse_scene(buf.str(), path);
   s.base_dir = fs::path(path).parent_path().string();
   return s;
+}
+
+/// A tether end's "attach" as written: the vertex, "bottom" or "top".
+static json attach_json(int vertex) {
+  return vertex == kAttachBottom ? json("bottom") : vertex == kAttachTop ? json("top") : json(vertex);
 }
 
 /// The body keys of a one-body scene (envelope, material, gas) into j.
@@ -847,11 +890,18 @@ std::string scene_to_json(const Scene& s) {
       const Tether& t = st.tether;
       json to = t.to == Tether::End::Anchor ? json{{"anchor", {t.anchor.x(), t.anchor.y(), t.anchor.z()}}}
                                             : json{{"payload", t.payload}};
-      tethers.push_back({{"name", t.name}, {"body", st.body}, {"attach", st.vertex < 0 ? json("bottom") : json(st.vertex)},
+      tethers.push_back({{"name", t.name}, {"body", st.body}, {"attach", attach_json(st.vertex)},
                          {"to", to}, {"length", t.length}, {"mass", t.mass}, {"segments", t.segments},
                          {"stiffness", t.stiffness}});
     }
     j["tethers"] = tethers;
+  }
+  for (const Scene::SceneBodyTether& bt : s.body_tethers) {
+    const BodyTether& t = bt.tether;
+    if (!j.contains("tethers")) j["tethers"] = json::array();
+    j["tethers"].push_back({{"name", t.name}, {"body", t.a}, {"attach", attach_json(bt.vertex_a)},
+                            {"to", {{"body", t.b}, {"attach", attach_json(bt.vertex_b)}}},
+                            {"length", t.length}, {"mass", t.mass}, {"segments", t.segments}, {"stiffness", t.stiffness}});
   }
   j["contact"] = {{"distance", s.colliders.options.distance},
                   {"stiffness", s.colliders.options.stiffness},

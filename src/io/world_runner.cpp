@@ -158,6 +158,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
     std::vector<Vertices> strings;
     for (std::size_t i = 0; i < nb; ++i)
       for (Vertices& l : world.body(i).tether_polylines()) strings.push_back(std::move(l));
+    for (Vertices& l : world.body_tether_polylines()) strings.push_back(std::move(l));
     if (!strings.empty())
       write_file_atomically((fs::path(options.out_dir) / (FrameWriter::frame_stem(frames.frames() - 1) + "_tethers.obj")).string(),
                             tethers_obj(strings, comment));

@@ -24,6 +24,50 @@ using detail::chunk_range;
 using detail::num;
 
 bool Simulation::Impl::implicit_step(double h, std::string* failure) {
+  implicit_prepare(h);
+  detail::ImplicitWorkspace& w = *implicit_;
+  Vertices& unknowns = implicit_unknowns();
+  Objective& objective = implicit_objective();
+  NewtonResult r = minimize_newton(objective, unknowns, w.prep.newton, &w.newton);
+  // A Gent membrane's energy is infinite past its limit: a start predicted beyond it (a fast
+  // envelope heading into the wall) leaves Newton nowhere to go (it stops at once with a
+  // gradient that is not finite), so the step is solved again from x_n, which is inside.
+  // (Only on that failure: a normal step pays nothing for it.)
+  if (!r.converged && r.iterations == 0 && !std::isfinite(r.gradient_norm) && env_.membrane) {
+    unknowns = implicit_start();
+    r = minimize_newton(objective, unknowns, w.prep.newton, &w.newton);
+  }
+  newton_iterations_ += r.iterations;
+  cg_iterations_ += r.cg_iterations;
+  if (!r.converged) {
+    // X_, Vel_ and the history are as they were: the caller may take the step in halves
+    implicit_abandon();
+    *failure = "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) +
+               " N after " + std::to_string(r.iterations) + " iterations)";
+    return false;
+  }
+  implicit_finish();
+  return true;
+}
+
+Vertices& Simulation::Impl::implicit_unknowns() {
+  detail::ImplicitWorkspace& w = *implicit_;
+  return w.prep.rigged ? w.X_ext : w.X;
+}
+
+const Vertices& Simulation::Impl::implicit_start() const {
+  const detail::ImplicitWorkspace& w = *implicit_;
+  return w.prep.rigged ? w.xn_ext : X_;
+}
+
+Objective& Simulation::Impl::implicit_objective() {
+  detail::ImplicitWorkspace& w = *implicit_;
+  return w.prep.world ? static_cast<Objective&>(w.world) : w.objective;
+}
+
+void Simulation::Impl::implicit_abandon() { implicit_->objective.forget_linearization(); }
+
+void Simulation::Impl::implicit_prepare(double h) {
   if (!implicit_) implicit_ = std::make_unique<detail::ImplicitWorkspace>();
   detail::ImplicitWorkspace& w = *implicit_;
   const Eigen::Index n = X_.rows();
@@ -175,9 +219,22 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
   const bool contact = contact_on();
   if (contact) prepare_mesh_contact(w.world.mesh_contact());
   const bool rigged = !rig_.empty();
-  const bool world = contact || rigged;
-  Vertices& unknowns = rigged ? w.X_ext : w.X;
-  const Vertices& x_start = rigged ? w.xn_ext : X_;
+  // (in a world that solves its bodies together, the world's joint objective sums the bodies'
+  // wrapped objectives and pulls the joint start back itself: joint_step.hpp)
+  const bool world = contact || rigged || joint_;
+  w.prep.bdf2 = bdf2;
+  w.prep.keep_history = keep_history;
+  w.prep.contact = contact;
+  w.prep.rigged = rigged;
+  w.prep.world = world;
+  w.prep.h = h;
+  w.prep.hh = hh;
+  w.prep.f_ext_n = f_ext_n;
+  w.prep.kd_n = kd_n;
+  w.prep.p_n = air_n.pressure;
+  w.prep.x_from = rigged ? &w.xn_ext : &X_from;
+  Vertices& unknowns = implicit_unknowns();
+  const Vertices& x_start = implicit_start();
   if (rigged) {
     // x̃ = x + h v + h² g for every particle (payload drag implicit, as a dissipation potential)
     const Eigen::Index np = P_.rows();
@@ -200,29 +257,25 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
   if (world) {
     w.world.begin_step(n, &colliders_, contact_report_.distance, contact_report_.stiffness,
                        rigged ? &rig_ : nullptr, x_start, rigged ? w.xn_ext : X_from, hh);
-    w.start_shift = unknowns - x_start;
-    const double t = w.world.max_step(x_start, w.start_shift);
-    if (t < 1.0) unknowns = x_start + t * w.start_shift;
+    if (!joint_) {
+      w.start_shift = unknowns - x_start;
+      const double t = w.world.max_step(x_start, w.start_shift);
+      if (t < 1.0) unknowns = x_start + t * w.start_shift;
+    }
   }
-  Objective& objective = world ? static_cast<Objective&>(w.world) : w.objective;
-  NewtonResult r = minimize_newton(objective, unknowns, no, &w.newton);
-  // A Gent membrane's energy is infinite past its limit: a start predicted beyond it (a fast
-  // envelope heading into the wall) leaves Newton nowhere to go (it stops at once with a
-  // gradient that is not finite), so the step is solved again from x_n, which is inside.
-  // (Only on that failure: a normal step pays nothing for it.)
-  if (!r.converged && r.iterations == 0 && !std::isfinite(r.gradient_norm) && env_.membrane) {
-    unknowns = x_start;
-    r = minimize_newton(objective, unknowns, no, &w.newton);
-  }
-  newton_iterations_ += r.iterations;
-  cg_iterations_ += r.cg_iterations;
-  if (!r.converged) {
-    // X_, Vel_ and the history are as they were: the caller may take the step in halves
-    w.objective.forget_linearization();
-    *failure = "the Newton solve of the implicit step did not converge (|grad| " + num(r.gradient_norm) +
-               " N after " + std::to_string(r.iterations) + " iterations)";
-    return false;
-  }
+  w.prep.newton = no;
+}
+
+void Simulation::Impl::implicit_finish() {
+  detail::ImplicitWorkspace& w = *implicit_;
+  const Eigen::Index n = X_.rows();
+  const Eigen::VectorXd& mass = vertex_mass_;
+  const detail::ImplicitPrep& pr = w.prep;
+  const bool bdf2 = pr.bdf2, keep_history = pr.keep_history, contact = pr.contact,
+             rigged = pr.rigged;
+  const double hh = pr.hh;
+  const Vertices& X_from = bdf2 ? w.x_b : X_;
+  const Vertices& unknowns = implicit_unknowns();
   if (contact) {
     double gap = 0;
     w.world.report(unknowns, contact_report_.force, gap, contact_report_.active);
@@ -238,10 +291,10 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
   if (keep_history) {
     // the history for the next step: x_n, v_n and what the step took at x_n
     w.v_prev = Vel_;
-    w.f_prev = f_ext_n;
-    w.kd_prev = kd_n;
-    w.p_prev = air_n.pressure;
-    w.history_h = h;
+    w.f_prev = pr.f_ext_n;
+    w.kd_prev = pr.kd_n;
+    w.p_prev = pr.p_n;
+    w.history_h = pr.h;
     w.history_popped = popped();
   }
   // v = (x − x_n) / h (BDF2: (x − x_b) / hh), with the sums for the kinetic energy relative to
@@ -288,7 +341,6 @@ bool Simulation::Impl::implicit_step(double h, std::string* failure) {
   w.finite = std::isfinite(mv2);  // v, and so x, are finite
   w.internal = std::max(0.0, 0.5 * (mv2 - mv.squaredNorm() / m_total));
   if (!bdf2) ++w.backward_euler;
-  return true;
 }
 
 }  // namespace balloon

@@ -49,6 +49,27 @@ void MeshContact::set_envelope(const Faces& F, const Edges& E, const Vertices& r
   if (self_ && !self_broad_) self_broad_ = std::make_unique<BroadPhase>();
 }
 
+void MeshContact::set_bodies(std::vector<int> body_of_vertex, std::vector<char> self_of_body,
+                             bool between) {
+  body_ = std::move(body_of_vertex);
+  body_self_ = std::move(self_of_body);
+  between_ = between;
+}
+
+void MeshContact::body_distances(const Vertices& X, std::vector<double>& min) const {
+  for (const Pair& p : pairs_) {
+    double d2 = 0;
+    (void)pair_energy(p, X, d2, nullptr, nullptr);
+    if (!(d2 < d_hat_ * d_hat_)) continue;
+    const double d = std::sqrt(d2);
+    for (int k = 0; k < 4; ++k)
+      if (p.dof[k] >= 0) {
+        double& m = min[static_cast<std::size_t>(body_[static_cast<std::size_t>(p.dof[k])])];
+        m = std::min(m, d);
+      }
+  }
+}
+
 void MeshContact::set_surfaces(std::vector<ContactSurface> surfaces) {
   surfaces_ = std::move(surfaces);
   while (broad_.size() < surfaces_.size()) broad_.push_back(std::make_unique<BroadPhase>());
@@ -59,7 +80,16 @@ void MeshContact::add_pairs(const CandidatePairs& c, int surface, std::vector<Pa
   const Edges& E = *E_;
   const ContactSurface* s = surface >= 0 ? &surfaces_[static_cast<std::size_t>(surface)] : nullptr;
   auto fixed = [](int v) { return v; };  // a vertex of the surface, read through its V at use
+  // several bodies as one envelope: a pair within one body counts only with its self contact,
+  // one between bodies only when they touch
+  auto skip = [&](int a, int b) {
+    if (s || body_.empty()) return false;
+    const int ba = body_[static_cast<std::size_t>(a)];
+    if (ba != body_[static_cast<std::size_t>(b)]) return !between_;
+    return !body_self_[static_cast<std::size_t>(ba)];
+  };
   for (const auto& [v, f] : c.vertex_face) {
+    if (skip(v, F(f, 0))) continue;
     Pair p;
     p.surface = surface;
     p.dof[0] = v;
@@ -79,6 +109,7 @@ void MeshContact::add_pairs(const CandidatePairs& c, int surface, std::vector<Pa
     out.push_back(p);
   }
   for (const auto& [ea, eb] : c.edge_edge) {
+    if (skip(E(ea, 0), s ? E(ea, 0) : E(eb, 0))) continue;
     Pair p;
     p.edge_edge = true;
     p.surface = surface;

@@ -43,6 +43,13 @@ class MeshContact {
   /// `self`: contact of the envelope with itself, with friction `self_friction`.
   void set_envelope(const Faces& F, const Edges& E, const Vertices& rest, bool self,
                     double self_friction);
+  /// For several bodies as one envelope (a world solving its bodies together, joint_step.hpp):
+  /// per envelope vertex its body, per body whether the pairs within it count (its self
+  /// contact), and whether the pairs between bodies do.
+  void set_bodies(std::vector<int> body_of_vertex, std::vector<char> self_of_body, bool between);
+  /// Lowers min[b] to the smallest distance of a pair within d̂ at X that body b takes part in
+  /// (after set_bodies; min has one entry per body).
+  void body_distances(const Vertices& X, std::vector<double>& min) const;
   /// The surfaces for the next steps (the pointed-to arrays must stay in place while used).
   void set_surfaces(std::vector<ContactSurface> surfaces);
   bool active() const { return self_ || !surfaces_.empty(); }
@@ -109,6 +116,9 @@ class MeshContact {
   void corners(const Pair& p, const Vertices& X, Eigen::Vector3d x[4]) const;
   double friction_term(const Friction& f, const Vertices& X, Eigen::Vector3d* force_dir) const;
 
+  std::vector<int> body_;         // per envelope vertex its body (empty: one body)
+  std::vector<char> body_self_;   // per body: its pairs within itself count
+  bool between_ = true;           // the pairs between bodies count
   const Faces* F_ = nullptr;
   const Edges* E_ = nullptr;
   const Vertices* rest_ = nullptr;

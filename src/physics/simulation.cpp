@@ -133,7 +133,7 @@ void Simulation::Impl::prepare_mesh_contact(detail::MeshContact& mc) {
     s.friction = colliders_.options.body_friction;
     surfaces.push_back(s);
   }
-  const bool self = colliders_.options.self && contact_on();
+  const bool self = colliders_.options.self && contact_on() && !joint_;  // joint: the world's
   mc.set_envelope(env_.rest.F(), env_.rest.edges(), env_.rest.V(), self, colliders_.options.body_friction);
   mc.set_surfaces(std::move(surfaces));
 }
@@ -289,12 +289,25 @@ void Simulation::Impl::substep(double h) {
   check_state(h, fused_finite_, fused_volume_, fused_internal_);
 }
 
-void Simulation::Impl::implicit_substep(double h, int halvings) {
+double Simulation::Impl::implicit_inflow(double h) {
   // Backward Euler and BDF2 take the gas at the end of the step (pressure and mass): the inflow
   // goes in first.
   const double n0 = gas_.moles;
   if (opt_.inflow > 0 && !popped()) gas_.moles += opt_.inflow * h;
   update_vertex_masses();
+  return n0;
+}
+
+void Simulation::Impl::implicit_commit(double h) {
+  ++steps_state_;  // X_ moved
+  implicit_->volume_state = steps_state_;
+  if (opt_.integrator == Integrator::Bdf2) implicit_->history_state = steps_state_;
+  time_ += h;
+  check_state(h, implicit_->finite, implicit_->volume, implicit_->internal);
+}
+
+void Simulation::Impl::implicit_substep(double h, int halvings) {
+  const double n0 = implicit_inflow(h);
   std::string failure;
   if (!implicit_step(h, &failure)) {
     // A step whose Newton solve fails (a slack envelope snapping taut, a foil unfolding: the
@@ -309,73 +322,79 @@ void Simulation::Impl::implicit_substep(double h, int halvings) {
     implicit_substep(h / 2, halvings + 1);
     return;
   }
-  ++steps_state_;  // X_ moved
-  implicit_->volume_state = steps_state_;
-  if (opt_.integrator == Integrator::Bdf2) implicit_->history_state = steps_state_;
-  time_ += h;
-  check_state(h, implicit_->finite, implicit_->volume, implicit_->internal);
+  implicit_commit(h);
+}
+
+Simulation::Impl::SubstepStart Simulation::Impl::begin_substep() {
+  if (!is_implicit(opt_.integrator)) {
+    std::swap(lengths_, lengths_prev_);  // the fused pass saves X and V itself
+  } else {
+    X_prev_ = X_;
+    V_prev_ = Vel_;
+    lengths_prev_ = lengths_;
+  }
+  return {time_, gas_.moles, steps_state_};
+}
+
+void Simulation::Impl::roll_back(const SubstepStart& start) {
+  // SolverDiverged, or any other error mid-substep (the air model's range, the drag area):
+  // leave the last good state in place, so no NaN and no half-updated state reaches an output.
+  // (The fused pass writes its new state into X_prev_, V_prev_ and swaps; before the swap,
+  // X_ and Vel_ are still the good state.)
+  if (is_implicit(opt_.integrator) || steps_state_ != start.state) {
+    X_ = X_prev_;
+    Vel_ = V_prev_;
+  }
+  ++steps_state_;
+  have_acceleration_ = false;
+  if (implicit_) implicit_->scale_step = -1;
+  time_ = start.time;
+  gas_.moles = start.moles;
+  lengths_ = lengths_prev_;
+}
+
+bool Simulation::Impl::check_pop() {
+  // Popping: the most stretched edge (springs) or triangle (membranes) past pop_stretch, from
+  // the substep's own pass over the edges or faces.
+  if (popped()) return false;
+  const bool membrane = env_.membrane.has_value();
+  const double stretch = membrane ? membrane_survey_.max_stretch : survey_.max_stretch;
+  if (!(stretch > opt_.pop_stretch)) return false;
+  PopEvent ev;
+  ev.time = time_;
+  if (membrane) {
+    ev.triangle = membrane_survey_.max_stretch_face;
+    const Faces& F = env_.rest.F();
+    ev.position = ((X_.row(F(ev.triangle, 0)) + X_.row(F(ev.triangle, 1)) + X_.row(F(ev.triangle, 2))) / 3.0)
+                      .transpose();
+  } else {
+    ev.edge = survey_.max_stretch_edge;
+    const Edges& E = env_.rest.edges();
+    ev.position = 0.5 * (X_.row(E(ev.edge, 0)) + X_.row(E(ev.edge, 1))).transpose();
+  }
+  ev.stretch = stretch;
+  ev.strain = stretch - 1.0;
+  pop_ = ev;
+  have_acceleration_ = false;
+  return true;
 }
 
 void Simulation::Impl::step() {
   const double h = opt_.dt / opt_.substeps;
-  const bool fused = !is_implicit(opt_.integrator);
   for (int s = 0; s < opt_.substeps; ++s) {
-    if (fused) {
-      std::swap(lengths_, lengths_prev_);  // the fused pass saves X and V itself
-    } else {
-      X_prev_ = X_;
-      V_prev_ = Vel_;
-      lengths_prev_ = lengths_;
-    }
-    const double t0 = time_, n0 = gas_.moles;
-    const long state0 = steps_state_;
+    const SubstepStart start = begin_substep();
     try {
       substep(h);
       // The air must be defined where the step ended (OutOfModelRange otherwise), so that the
       // state left behind, after a return or a throw, always has its diagnostics.
       if (envr_.ambient.model != Ambient::Model::Constant) (void)ambient_pressure();
     } catch (...) {
-      // SolverDiverged, or any other error mid-substep (the air model's range, the drag area):
-      // leave the last good state in place, so no NaN and no half-updated state reaches an output.
-      // (The fused pass writes its new state into X_prev_, V_prev_ and swaps; before the swap,
-      // X_ and Vel_ are still the good state.)
-      if (!fused || steps_state_ != state0) {
-        X_ = X_prev_;
-        Vel_ = V_prev_;
-      }
-      ++steps_state_;
-      have_acceleration_ = false;
-      if (implicit_) implicit_->scale_step = -1;
-      time_ = t0;
-      gas_.moles = n0;
-      lengths_ = lengths_prev_;
+      roll_back(start);
       throw;
     }
-    // Popping: the most stretched edge (springs) or triangle (membranes) past pop_stretch, from
-    // the substep's own pass over the edges or faces.
-    if (!popped()) {
-      const bool membrane = env_.membrane.has_value();
-      const double stretch = membrane ? membrane_survey_.max_stretch : survey_.max_stretch;
-      if (stretch > opt_.pop_stretch) {
-        PopEvent ev;
-        ev.time = time_;
-        if (membrane) {
-          ev.triangle = membrane_survey_.max_stretch_face;
-          const Faces& F = env_.rest.F();
-          ev.position = ((X_.row(F(ev.triangle, 0)) + X_.row(F(ev.triangle, 1)) + X_.row(F(ev.triangle, 2))) / 3.0)
-                            .transpose();
-        } else {
-          ev.edge = survey_.max_stretch_edge;
-          const Edges& E = env_.rest.edges();
-          ev.position = 0.5 * (X_.row(E(ev.edge, 0)) + X_.row(E(ev.edge, 1))).transpose();
-        }
-        ev.stretch = stretch;
-        ev.strain = stretch - 1.0;
-        pop_ = ev;
-        have_acceleration_ = false;
-        ++steps_;
-        return;
-      }
+    if (check_pop()) {  // the step ends at the pop
+      ++steps_;
+      return;
     }
   }
   ++steps_;

@@ -31,8 +31,20 @@ inline std::pair<Eigen::Index, Eigen::Index> chunk_range(Eigen::Index n, int c, 
 
 namespace detail {
 
+/// What implicit_prepare() leaves for the solve and implicit_finish().
+struct ImplicitPrep {
+  bool bdf2 = false, keep_history = false, contact = false, rigged = false, world = false;
+  double h = 0, hh = 0;  // the step, and BDF2's 2h/3 (h for backward Euler)
+  Eigen::Vector3d f_ext_n = Eigen::Vector3d::Zero();  // gravity and buoyancy at x_n
+  double kd_n = 0, p_n = 0;                           // the drag's k_d and the air's pressure at x_n
+  const Vertices* x_from = nullptr;  // what velocities are measured from (x_n or x_b; with a rig
+                                     // its rows follow the envelope's)
+  NewtonOptions newton;              // the tolerance of this step
+};
+
 /// What the implicit step keeps between steps: the objective's caches and Newton's buffers.
 struct ImplicitWorkspace {
+  ImplicitPrep prep;
   ImplicitObjective objective;
   WorldObjective world{objective};  // used only with colliders or a rig
   Vertices xn_ext, X_ext;            // with a rig: x_n and Newton's unknowns, envelope then particles
@@ -77,6 +89,16 @@ class Simulation::Impl {
   bool popped() const { return pop_.has_value(); }
 
   void substep(double h);
+  /// step() in parts, for a world that steps its bodies together: begin_substep saves the
+  /// state, roll_back restores it after a throw, check_pop records a pop at the substep's end
+  /// (true when the envelope popped in it).
+  struct SubstepStart {
+    double time = 0, moles = 0;
+    long state = 0;
+  };
+  SubstepStart begin_substep();
+  void roll_back(const SubstepStart& start);
+  bool check_pop();
   void fused_substep(double h);                     // explicit, symplectic, Verlet
   void fused_evaluate(const double* before, double* lengths);  // edge + face passes at X_, Vel_
   void fused_prime();                               // vertex sums + evaluation at the current state
@@ -87,9 +109,27 @@ class Simulation::Impl {
   /// One backward Euler or BDF2 step of h. Returns false, with X_, Vel_ and the BDF2 history
   /// untouched and the reason in `failure`, when its Newton solve does not converge.
   bool implicit_step(double h, std::string* failure);
+  /// implicit_step in parts, for a world that solves its bodies together (joint_step.hpp):
+  /// prepare sets up the step of h (x̃, the objective, Newton's start in implicit_unknowns(),
+  /// the tolerance in implicit_->prep); finish takes the converged implicit_unknowns() as the
+  /// new state; abandon forgets the linearisation of a solve that failed (the state is still
+  /// x_n). The objective is implicit_objective(): the world's wrapper when `world`.
+  void implicit_prepare(double h);
+  void implicit_finish();
+  void implicit_abandon();
+  Vertices& implicit_unknowns();
+  const Vertices& implicit_start() const;
+  Objective& implicit_objective();
+  /// Solved together with the other bodies of a world (World::enable_body_contact): their
+  /// contact (and the self contact) is the world's, not the body's mesh contact.
+  bool joint_ = false;
   /// implicit_step, with the inflow and the vertex masses before it and the check after it; a
   /// step whose Newton solve fails is taken as two of h/2 instead, down to h / 2^kMaxHalvings.
   void implicit_substep(double h, int halvings);
+  /// implicit_substep's parts around the solve: the inflow and the vertex masses (returns the
+  /// moles before the inflow, to undo it), and the commit after a converged step with its check.
+  double implicit_inflow(double h);
+  void implicit_commit(double h);
   static constexpr int kMaxHalvings = 4;
   long halved_steps_ = 0;  // implicit substeps retried as two halves (every failure counts)
   void update_vertex_masses();
@@ -110,7 +150,7 @@ class Simulation::Impl {
   /// d̂ and κ into contact_report_ (from the options, or the defaults) when contact is on.
   void contact_scale();
   /// Whether the implicit step takes contact: colliders, or neighbours.
-  bool contact_on() const { return !colliders_.empty() || !neighbours_.empty(); }
+  bool contact_on() const { return !colliders_.empty() || !neighbours_.empty() || joint_; }
   /// Hands the mesh contact its surfaces for the next step (mesh colliders, neighbours as they
   /// stand) and its envelope.
   void prepare_mesh_contact(detail::MeshContact& mc);

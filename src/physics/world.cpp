@@ -1,9 +1,12 @@
 #include "balloon/physics/world.hpp"
 
+#include "physics/joint_step.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "balloon/errors.hpp"
 #include "balloon/geometry/measures.hpp"
@@ -63,9 +66,16 @@ double World::total_moles() const {
   return n;
 }
 
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
 void World::step() {
   const double t0 = time_;
-  for (Simulation& s : bodies_) s.step();
+  if (joint_)
+    joint_->step();
+  else
+    for (Simulation& s : bodies_) s.step();
   const SimulationOptions& o = bodies_.front().options();
   const double h = o.dt / o.substeps;
   for (int k = 0; k < o.substeps; ++k) time_ += h;
@@ -141,6 +151,8 @@ void World::exchange(double t0, double dt) {
 }
 
 void World::enable_body_contact() {
+  // each body checks that it can take contact and starts clear of the others (as neighbours:
+  // set_contact_neighbours), then leaves the contact with them to the joint step
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
     std::vector<const Simulation*> others;
     for (std::size_t j = 0; j < bodies_.size(); ++j)
@@ -150,8 +162,75 @@ void World::enable_body_contact() {
     } catch (const InvalidInput& e) {
       throw InvalidInput("body " + std::to_string(i) + ": " + e.what());
     }
+    if (bodies_[i].options().substeps != bodies_.front().options().substeps)
+      throw InvalidInput("body " + std::to_string(i) + " takes " + std::to_string(bodies_[i].options().substeps) +
+                         " substeps and body 0 " + std::to_string(bodies_.front().options().substeps) +
+                         ": bodies that touch are solved together and must share solver.substeps");
   }
   body_contact_ = true;
+  rebuild_joint();
+}
+
+void World::rebuild_joint() {
+  joint_.reset();
+  if (bodies_.size() < 2 || (!body_contact_ && tethers_.empty())) return;
+  std::vector<Simulation::Impl*> impls;
+  for (Simulation& s : bodies_) {
+    Simulation::Impl& b = *s.impl_;
+    b.neighbours_.clear();
+    b.joint_ = true;
+    if (b.contact_report_.distance <= 0) b.contact_scale();  // the self contact's d̂ and κ
+    impls.push_back(&b);
+  }
+  joint_ = std::make_unique<detail::JointStep>(std::move(impls), body_contact_, tethers_);
+}
+
+void World::set_body_tethers(std::vector<BodyTether> tethers) {
+  const int n = static_cast<int>(bodies_.size());
+  for (std::size_t t = 0; t < tethers.size(); ++t) {
+    const BodyTether& th = tethers[t];
+    const std::string who = "tether between bodies " + std::to_string(t) + (th.name.empty() ? "" : " ('" + th.name + "')");
+    auto fail = [&](const std::string& why) { throw InvalidInput(who + ": " + why); };
+    for (const auto& [body, vertex] : {std::pair{th.a, th.vertex_a}, std::pair{th.b, th.vertex_b}}) {
+      if (body < 0 || body >= n)
+        fail("body " + std::to_string(body) + " does not exist (the world has " + std::to_string(n) +
+             " bodies, numbered 0.." + std::to_string(n - 1) + ")");
+      const Eigen::Index nv = bodies_[static_cast<std::size_t>(body)].positions().rows();
+      if (vertex < 0 || vertex >= nv)
+        fail("vertex " + std::to_string(vertex) + " is not a vertex of body " + std::to_string(body) + "'s envelope (0.." +
+             std::to_string(nv - 1) + ")");
+      const SimulationOptions& o = bodies_[static_cast<std::size_t>(body)].options();
+      if (o.integrator != Integrator::ImplicitEuler)
+        fail("body " + std::to_string(body) + " takes " + integrator_name(o.integrator) +
+             ": strings between bodies need solver.integrator implicit_euler (they are solved with the bodies in one "
+             "backward Euler step)");
+      if (o.substeps != bodies_.front().options().substeps)
+        fail("body " + std::to_string(body) + " takes " + std::to_string(o.substeps) + " substeps and body 0 " +
+             std::to_string(bodies_.front().options().substeps) +
+             ": bodies tied together are solved together and must share solver.substeps");
+    }
+    if (th.a == th.b)
+      fail("ties body " + std::to_string(th.a) + " to itself: a string between bodies joins two different bodies");
+    if (!(th.length > 0) || !std::isfinite(th.length))
+      fail("length must be a finite number of m > 0, got " + detail::num(th.length));
+    if (!(th.stiffness > 0) || !std::isfinite(th.stiffness))
+      fail("stiffness must be a finite number of N/m > 0, got " + detail::num(th.stiffness));
+    if (!(th.mass >= 0) || !std::isfinite(th.mass))
+      fail("mass must be a finite number of kg >= 0, got " + detail::num(th.mass));
+    if (th.segments < 1) fail("segments must be at least 1, got " + std::to_string(th.segments));
+    if (th.mass > 0 && th.segments < 2)
+      fail("a string with mass needs segments >= 2 (its mass sits on the joints between segments)");
+  }
+  tethers_ = std::move(tethers);
+  rebuild_joint();
+}
+
+std::vector<Vertices> World::body_tether_polylines() const {
+  return joint_ ? joint_->tie_polylines() : std::vector<Vertices>{};
+}
+
+std::vector<double> World::body_tether_tensions() const {
+  return joint_ ? joint_->tie_tensions() : std::vector<double>{};
 }
 
 }  // namespace balloon

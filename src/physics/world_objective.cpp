@@ -23,17 +23,16 @@ Eigen::Vector3d slip(const PlaneCollider& p, const double* x, const double* xf) 
   return u - p.normal * p.normal.dot(u);
 }
 
-// The Hessian of a tension-only spring ½ k (ℓ − L)² (ℓ > L) along d = x_b − x_a:
-// k ê êᵀ + k (1 − L/ℓ)(I − ê êᵀ); zero when slack. Positive semi-definite.
-Block string_block(const Eigen::Vector3d& d, double rest, double k) {
+}  // namespace
+
+Eigen::Matrix<double, 3, 3, Eigen::RowMajor> string_block(const Eigen::Vector3d& d, double rest,
+                                                          double k) {
   const double l = d.norm();
   if (!(l > rest)) return Block::Zero();
   const Eigen::Vector3d e = d / l;
   const double lateral = k * (1.0 - rest / l);
   return (k - lateral) * e * e.transpose() + lateral * Block::Identity();
 }
-
-}  // namespace
 
 void WorldObjective::begin_step(Eigen::Index nv, const Colliders* colliders, double d_hat,
                                 double kappa, const StepRig* rig, const Vertices& x_n,
@@ -146,6 +145,14 @@ double WorldObjective::gradient(const Vertices& X, Vertices& G) {
 double WorldObjective::barrier_energy(const Vertices& X) const {
   return (colliders_ ? contact_terms(X, nullptr, false) : 0.0) +
          (meshes_ ? mesh_.terms(X, nullptr, false) : 0.0);
+}
+
+void WorldObjective::add_preconditioner_blocks(
+    const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& blocks, Eigen::Index first,
+    const std::vector<char>& touched) {
+  for (Eigen::Index i = 0; i < nv_; ++i)
+    if (touched[static_cast<std::size_t>(first + i)])
+      precond_add_.push_back({static_cast<int>(i), Eigen::Map<const Block>(blocks.row(first + i).data())});
 }
 
 void WorldObjective::linearize(const Vertices& X) {

@@ -29,6 +29,11 @@
 
 namespace balloon::detail {
 
+/// The Hessian of a tension-only spring ½ k (ℓ − L)² (ℓ > L) along d = x_b − x_a:
+/// k ê êᵀ + k (1 − L/ℓ)(I − ê êᵀ); zero when slack. Positive semi-definite.
+Eigen::Matrix<double, 3, 3, Eigen::RowMajor> string_block(const Eigen::Vector3d& d, double rest,
+                                                          double k);
+
 /// One string segment: two ends, each an unknown's row (≥ 0) or a fixed anchor (−1 − a).
 struct StringSegment {
   int a = 0, b = 0;
@@ -61,6 +66,13 @@ class WorldObjective final : public Objective {
   /// The mesh contact (mesh colliders, other bodies, self), set up by the caller; taking part in
   /// the steps begun while it is active().
   MeshContact& mesh_contact() { return mesh_; }
+
+  /// Adds diagonal 3×3 blocks of terms the caller adds to the objective (the contact between
+  /// the bodies of a world solved together) to the preconditioner of the next linearize():
+  /// blocks.row(first + i) for envelope vertex i where touched[first + i].
+  void add_preconditioner_blocks(
+      const Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& blocks,
+      Eigen::Index first, const std::vector<char>& touched);
 
   double value(const Vertices& X) override { return gradient(X, scratch_); }
   double gradient(const Vertices& X, Vertices& G) override;

@@ -4,13 +4,16 @@
 // distance stays positive. A control run of the box with body contact off must show CGAL
 // intersections, so the check can fail. At rest the box carries the balloons' weight less their
 // buoyancy (computed here from masses, moles and measured volumes) within 1%.
+#include <unistd.h>
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "balloon/geometry/measures.hpp"
 #include "balloon/geometry/validation.hpp"
+#include "balloon/io/rig_output.hpp"
 #include "balloon/io/runner.hpp"
 #include "balloon/io/scene.hpp"
 
@@ -93,6 +96,55 @@ TEST_CASE(
 }
 
 TEST_CASE(
+    "A chain of three balloons tied one to the next leans downwind and its strings between bodies "
+    "hold and are written beside the frames",
+    "[contact][scenes][tether]") {
+  Scene scene = scene_file("chain.json");
+  REQUIRE(scene.bodies.size() == 3);
+  REQUIRE(scene.tethers.size() == 1);       // the lowest balloon to the ground
+  REQUIRE(scene.body_tethers.size() == 2);  // and each balloon to the top of the one below
+  World w = make_scene_world(scene);
+  REQUIRE(w.body_tethers().size() == 2);
+  double smallest = 1e300;
+  CHECK(run_checked(w, Colliders{}, 200, 20, &smallest) == 0);
+  // the strings between bodies run from one balloon's bottom to the next one's top, are no
+  // longer than they stretch to, and pull (each carries the lift of the balloons above it)
+  const std::vector<Vertices> lines = w.body_tether_polylines();
+  REQUIRE(lines.size() == 2);
+  const std::vector<double> tension = w.body_tether_tensions();
+  for (std::size_t t = 0; t < 2; ++t) {
+    const BodyTether& bt = w.body_tethers()[t];
+    REQUIRE(lines[t].rows() == 4);  // 3 segments
+    CHECK(lines[t].row(0) == w.body(static_cast<std::size_t>(bt.a)).positions().row(bt.vertex_a));
+    CHECK(lines[t].row(3) == w.body(static_cast<std::size_t>(bt.b)).positions().row(bt.vertex_b));
+    double along = 0;
+    for (Eigen::Index k = 1; k < 4; ++k) along += (lines[t].row(k) - lines[t].row(k - 1)).norm();
+    INFO("string " << t << ": " << along << " m along, tension " << tension[t] << " N");
+    CHECK(along < 1.02 * bt.length);
+    CHECK(tension[t] > 0);
+  }
+  CHECK(tension[0] > tension[1]);  // the lower string holds two balloons, the upper one
+  // downwind and up, each balloon beyond the one below
+  for (std::size_t i = 1; i < 3; ++i) {
+    CHECK(w.body(i).diagnostics().centroid.x() > w.body(i - 1).diagnostics().centroid.x());
+    CHECK(w.body(i).diagnostics().centroid.z() > w.body(i - 1).diagnostics().centroid.z());
+  }
+  CHECK(w.body(0).diagnostics().centroid.x() > 0.05);
+  // a short run writes every string of the frame beside it: the one to the ground (2 points)
+  // and the two between bodies (4 points each)
+  scene.duration = 0.05;
+  RunOptions o;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("balloon_chain_" + std::to_string(::getpid()))).string();
+  (void)run_scene(scene, o);
+  const std::vector<Vertices> back = read_tethers_obj(o.out_dir + "/frame_000000_tethers.obj");
+  REQUIRE(back.size() == 3);
+  CHECK(back[0].rows() == 2);
+  CHECK(back[1].rows() == 4);
+  CHECK(back[2].rows() == 4);
+  std::filesystem::remove_all(o.out_dir);
+}
+
+TEST_CASE(
     "Balloons poured into a box never intersect each other or the box and the box carries their "
     "net weight",
     "[contact][scenes]") {
@@ -101,7 +153,9 @@ TEST_CASE(
   REQUIRE(box.meshes.size() == 1);
   World w = make_scene_world(scene);
   double smallest = 1e300;
-  const long worst = run_checked(w, box, 300, 15, &smallest);
+  // (solved together, the balloons pass momentum on as they meet and the pile settles at about
+  // 4.1 s: the rate of momentum change below was 0.06 N at 3 s, 0.003 N at 4.1 s, 1e-4 N at 4.5 s)
+  const long worst = run_checked(w, box, 450, 15, &smallest);
   CHECK(worst == 0);
   CHECK(smallest > 0);
   // settled (the pile's momentum hardly changes over a step): the box's force on the balloons

@@ -543,12 +543,43 @@ TEST_CASE("Colliders tethers and payloads are read and bad ones are refused nami
              Catch::Contains("'tethers[0].to.payload' names payload 0, but the scene has 0"));
   CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"anchor": [0, 0, 0], "payload": 0}, "length": 1}]})"),
              Catch::Contains("must name one end"));
-  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"attach": "top", "to": {"anchor": [0, 0, 0]}, "length": 1}]})"),
-             Catch::Contains("'tethers[0].attach' must be a vertex index or \"bottom\""));
+  CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"attach": "side", "to": {"anchor": [0, 0, 0]}, "length": 1}]})"),
+             Catch::Contains("'tethers[0].attach' must be a vertex index, \"bottom\" or \"top\""));
   CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"body": 2, "to": {"anchor": [0, 0, 0]}, "length": 1}]})"),
              Catch::Contains("'tethers[0].body' names body 2"));
   CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"body": 1}, "length": 1}]})"),
-             Catch::Contains("not supported yet"));
+             Catch::Contains("'tethers[0].to.body' names body 1, but the scene has 1 body (0)"));
+  {
+    // strings between bodies: parsed, printed and read back; their refusals
+    const std::string two = R"("bodies": [{"name": "a"}, {"name": "b", "envelope": {"position": [0, 0, -1]}}])";
+    const Scene t = parse_scene("{" + implicit + ", " + two + R"(, "tethers": [{"name": "link", "body": 1, "attach": "top",
+        "to": {"body": 0}, "length": 0.4, "mass": 0.001, "segments": 3, "stiffness": 80}]})", "tied.json");
+    CHECK(t.tethers.empty());
+    REQUIRE(t.body_tethers.size() == 1);
+    CHECK(t.body_tethers[0].tether.name == "link");
+    CHECK(t.body_tethers[0].tether.a == 1);
+    CHECK(t.body_tethers[0].vertex_a == kAttachTop);
+    CHECK(t.body_tethers[0].tether.b == 0);
+    CHECK(t.body_tethers[0].vertex_b == kAttachBottom);
+    CHECK(t.body_tethers[0].tether.length == 0.4);
+    CHECK(t.body_tethers[0].tether.segments == 3);
+    CHECK(t.body_tethers[0].tether.stiffness == 80);
+    CHECK(scene_to_json(parse_scene(scene_to_json(t), "again.json")) == scene_to_json(t));
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"body": 1, "to": {"body": 1}, "length": 1}]})"),
+               Catch::Contains("'tethers[0].to.body' is the tether's own body 1"));
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"to": {"body": 3}, "length": 1}]})"),
+               Catch::Contains("'tethers[0].to.body' names body 3, but the scene has 2 bodies"));
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"to": {"body": 1, "attach": "left"}, "length": 1}]})"),
+               Catch::Contains("'tethers[0].to.attach' must be a vertex index"));
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"to": {"body": 1, "anchor": [0, 0, 0]}, "length": 1}]})"),
+               Catch::Contains("must name one end"));
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"to": {"body": 1, "side": 2}, "length": 1}]})"),
+               Catch::Contains("'tethers[0].to.side' is not a known key"));
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"to": {"body": 1}}]})"),
+               Catch::Contains("'tethers[0].length' is missing"));
+    CHECK_THAT(refusal(R"({"solver": {"integrator": "bdf2"}, )" + two + R"(, "tethers": [{"to": {"body": 1}, "length": 1}]})"),
+               Catch::Contains("'tethers' need 'solver.integrator' \"implicit_euler\""));
+  }
   CHECK_THAT(refusal("{" + implicit + R"(, "tethers": [{"to": {"anchor": [0, 0, 0]}, "length": 1, "mass": 0.1, "segments": 1}]})"),
              Catch::Contains("'tethers[0].segments' must be at least 2"));
   CHECK_THAT(refusal("{" + implicit + R"(, "payloads": [{"mass": 1, "position": [0, 0, 0]}]})"),

@@ -278,12 +278,14 @@ TEST_CASE("Bodies touch only under an implicit integrator and must start apart",
   apart.step();
 }
 
-TEST_CASE("Two balloons colliding head-on without gravity stay apart and every step converges", "[physics][contact]") {
+TEST_CASE("Two balloons colliding head-on without gravity stay apart and share their momentum", "[physics][contact]") {
   // Without gravity the barrier's default stiffness still takes the weight at standard gravity
   // (a stiffness from zero weight let the gap shrink to nothing and Newton fail in the collision).
-  // Balloon A at 1 m/s into balloon B at rest: no step throws, no gap closes, and A is stopped.
-  // (Bodies are stepped one after the other, each against the other as it stands, so the
-  // momentum exchange is not B's: A rebounds as from a wall, README issue 14 "not done yet".)
+  // Balloon A at 1 m/s into balloon B at rest, both solved as one implicit step (joint_step.hpp):
+  // no step throws, no gap closes, and nothing but the barrier between them acts, so their joint
+  // momentum is kept to the Newton tolerance (a conservation law, independent of the barrier's
+  // form), A slows and B is pushed off along +x. (Stepped one after the other, B against A as it
+  // stood, A rebounded as from a wall: the momentum went from 0.00628 to -0.0022 kg m/s.)
   const EnvelopeModel env = envelope(2, 300.0, 0.004);
   Environment space;
   space.gravity.setZero();
@@ -297,13 +299,22 @@ TEST_CASE("Two balloons colliding head-on without gravity stay apart and every s
   b[0].set_state(b[0].positions(), v);
   World w(std::move(b), {});
   w.enable_body_contact();
-  double gap = 1e300;
+  auto momentum = [&] { return Eigen::Vector3d(w.body(0).diagnostics().momentum + w.body(1).diagnostics().momentum); };
+  const Eigen::Vector3d p0 = momentum();
+  REQUIRE(p0.x() > 0);
+  double gap = 1e300, drift = 0;
   for (int n = 0; n < 120; ++n) {
     REQUIRE_NOTHROW(w.step());
     gap = std::min({gap, w.body(0).contact_report().min_distance, w.body(1).contact_report().min_distance});
+    drift = std::max(drift, (momentum() - p0).norm());
   }
+  INFO("momentum " << p0.transpose() << " kg m/s at the start, largest drift " << drift
+                   << "; A " << w.body(0).diagnostics().velocity.x() << " m/s, B "
+                   << w.body(1).diagnostics().velocity.x() << " m/s at the end");
   CHECK(gap > 0);
   CHECK(gap < w.body(0).contact_report().distance);  // they met
+  CHECK(drift < 1e-6 * p0.norm());  // measured 4e-8 of it
   CHECK(w.body(0).diagnostics().velocity.x() < 0.5);  // A no longer runs on at 1 m/s
+  CHECK(w.body(1).diagnostics().velocity.x() > 0.3);  // B took A's momentum
   CHECK(w.body(0).diagnostics().centroid.x() < w.body(1).diagnostics().centroid.x());
 }

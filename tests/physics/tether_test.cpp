@@ -13,6 +13,8 @@
 #include "balloon/geometry/icosphere.hpp"
 #include "balloon/geometry/measures.hpp"
 #include "balloon/physics/simulation.hpp"
+#include "balloon/physics/tether.hpp"
+#include "balloon/physics/world.hpp"
 
 #include "support/contact_setup.hpp"
 
@@ -196,4 +198,152 @@ TEST_CASE("Bad rigging is refused with the tether or payload named", "[physics][
   o.integrator = Integrator::Bdf2;
   Simulation b(env, helium(env, 400.0), Environment{}, o, Eigen::Vector3d::Zero());
   CHECK_THROWS_WITH(b.set_rigging(rig), Catch::Contains("implicit_euler"));
+}
+
+namespace {
+// A helium balloon (a) above a heavier air-filled one (b), without drag, a string from a's
+// lowest vertex to b's highest just taut at the start; both stiff (k 3000 N/m) so that their
+// volumes hardly change.
+struct TiedPair {
+  World world;
+  double lift = 0, mass = 0;  // Σ (ρ V g − m g) at the start, N, and Σ m, kg
+};
+TiedPair tied_pair(double string_mass, int segments) {
+  const EnvelopeModel a = test::spring_sphere(2, 3000.0, 0.004);
+  const EnvelopeModel b = test::spring_sphere(2, 3000.0, 0.002);
+  Environment air;
+  air.drag_coefficient = 0;
+  Gas air_gas = helium(b, 400.0);
+  air_gas.molar_mass = 0.028965;
+  const double gap = 0.3;  // between a's bottom and b's top
+  std::vector<Simulation> bodies;
+  bodies.emplace_back(a, helium(a, 400.0), air, implicit(0.005, 0.0), Eigen::Vector3d(0, 0, 0));
+  bodies.emplace_back(b, air_gas, air, implicit(0.005, 0.0), Eigen::Vector3d(0, 0, -0.3 - gap));
+  TiedPair p{World(std::move(bodies), {})};
+  BodyTether t;
+  t.name = "between";
+  t.a = 0;
+  t.b = 1;
+  t.vertex_a = lowest_vertex(p.world.body(0).positions(), -Eigen::Vector3d::UnitZ());
+  t.vertex_b = lowest_vertex(p.world.body(1).positions(), Eigen::Vector3d::UnitZ());
+  t.length = (p.world.body(0).positions().row(t.vertex_a) - p.world.body(1).positions().row(t.vertex_b)).norm();
+  t.mass = string_mass;
+  t.segments = segments;
+  p.world.set_body_tethers({t});
+  const double g = kStandardGravity, rho = air.ambient.constant.density;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Simulation& s = p.world.body(i);
+    const double m = s.envelope().total_mass + s.gas().moles * s.gas().molar_mass;
+    p.lift += rho * enclosed_volume(s.positions(), s.envelope().rest.F()) * g - m * g;
+    p.mass += m;
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("Two balloons on a string between them accelerate as one body", "[physics][tether]") {
+  // Newton's second law for the pair: the string is internal, so the pair's momentum changes
+  // by Σ (ρ V g − m g) dt (buoyancy and weight, from each step's measured volumes), whatever
+  // the string does; and it holds them together, so each moves at the pair's acceleration
+  // a = Σ F / Σ m (the heavier one is lifted). (Solved one body after the other, each against
+  // the other as it stood, the pair crept up at 1.3 mm/s where it should reach 2.5 m/s^2.)
+  TiedPair p = tied_pair(0.0, 1);
+  REQUIRE(p.lift > 0);
+  const Simulation& a = p.world.body(0);
+  const Simulation& b = p.world.body(1);
+  REQUIRE(b.envelope().total_mass + b.gas().moles * b.gas().molar_mass >
+          Environment{}.ambient.constant.density * enclosed_volume(b.positions(), b.envelope().rest.F()));  // b alone sinks
+  const double accel = p.lift / p.mass;
+  const double rho = Environment{}.ambient.constant.density, g = kStandardGravity, dt = 0.005;
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d p0 = a.diagnostics().momentum + b.diagnostics().momentum;
+  double stretch = 0;
+  const double length = p.world.body_tethers()[0].length;
+  for (int n = 0; n < 80; ++n) {
+    p.world.step();
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Simulation& s = p.world.body(i);
+      const double m = s.envelope().total_mass + s.gas().moles * s.gas().molar_mass;
+      impulse.z() += dt * (rho * enclosed_volume(s.positions(), s.envelope().rest.F()) * g - m * g);
+    }
+    const Vertices line = p.world.body_tether_polylines().at(0);
+    stretch = std::max(stretch, (line.row(1) - line.row(0)).norm() - length);
+  }
+  const Eigen::Vector3d dp = a.diagnostics().momentum + b.diagnostics().momentum - p0;
+  const double t = 80 * dt;
+  INFO("momentum change " << dp.transpose() << " kg m/s against the impulse " << impulse.transpose()
+                          << "; a " << a.diagnostics().velocity.z() << " and b " << b.diagnostics().velocity.z()
+                          << " m/s against a t = " << accel * t << " m/s; the string's largest stretch " << stretch
+                          << " m, its tension " << p.world.body_tether_tensions().at(0) << " N");
+  CHECK((dp - impulse).norm() < 1e-3 * impulse.norm());
+  CHECK(a.diagnostics().velocity.z() == Approx(accel * t).epsilon(0.02));
+  CHECK(b.diagnostics().velocity.z() == Approx(accel * t).epsilon(0.02));
+  CHECK(stretch > 0);       // the string pulled
+  CHECK(stretch < 0.01);    // and held (k 1000 N/m)
+}
+
+TEST_CASE("A string with mass between two balloons carries its weight in the pair's acceleration",
+          "[physics][tether]") {
+  // The pair and its string's 8 g (on 5 joints) move together, so their common velocity is
+  // (∫ Σ F dt − m_s g t) / (Σ m + m_s), Σ F the balloons' buoyancy less weight from each step's
+  // measured volumes (the lift grows 1.3% as they rise, which the start's lift would miss). The
+  // string's weight takes most of the lift: without it they would go 15 times faster.
+  const double ms = 0.008, dt = 0.005, g = kStandardGravity;
+  TiedPair p = tied_pair(ms, 6);
+  REQUIRE(p.lift > ms * g);
+  const double rho = Environment{}.ambient.constant.density;
+  double impulse = 0;
+  for (int n = 0; n < 80; ++n) {
+    p.world.step();
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Simulation& s = p.world.body(i);
+      const double m = s.envelope().total_mass + s.gas().moles * s.gas().molar_mass;
+      impulse += dt * (rho * enclosed_volume(s.positions(), s.envelope().rest.F()) * g - m * g);
+    }
+  }
+  const double t = 80 * dt;
+  const double v = (impulse - ms * g * t) / (p.mass + ms);
+  const Vertices line = p.world.body_tether_polylines().at(0);
+  REQUIRE(line.rows() == 7);
+  double along = 0;
+  for (Eigen::Index k = 1; k < line.rows(); ++k) along += (line.row(k) - line.row(k - 1)).norm();
+  INFO("a " << p.world.body(0).diagnostics().velocity.z() << " and b " << p.world.body(1).diagnostics().velocity.z()
+            << " m/s against " << v << " m/s (without the string " << impulse / p.mass << "); the string " << along
+            << " m along its joints against " << p.world.body_tethers()[0].length << " m");
+  CHECK(p.world.body(0).diagnostics().velocity.z() == Approx(v).epsilon(0.01));
+  CHECK(p.world.body(1).diagnostics().velocity.z() == Approx(v).epsilon(0.01));
+  CHECK(along < 1.01 * p.world.body_tethers()[0].length);
+}
+
+TEST_CASE("Bad strings between bodies are refused with the string named", "[physics][tether]") {
+  const EnvelopeModel env = party(1);
+  std::vector<Simulation> bodies;
+  bodies.emplace_back(env, helium(env, 400.0), Environment{}, implicit(0.01, 0.0), Eigen::Vector3d::Zero());
+  bodies.emplace_back(env, helium(env, 400.0), Environment{}, implicit(0.01, 0.0), Eigen::Vector3d(1, 0, 0));
+  World w(std::move(bodies), {});
+  BodyTether t;
+  t.name = "link";
+  t.b = 2;
+  CHECK_THROWS_WITH(w.set_body_tethers({t}), Catch::Contains("('link')") && Catch::Contains("body 2 does not exist"));
+  t.b = 0;
+  CHECK_THROWS_WITH(w.set_body_tethers({t}), Catch::Contains("to itself"));
+  t.b = 1;
+  t.vertex_b = 999;
+  CHECK_THROWS_WITH(w.set_body_tethers({t}), Catch::Contains("vertex 999"));
+  t.vertex_b = 0;
+  t.length = 0;
+  CHECK_THROWS_WITH(w.set_body_tethers({t}), Catch::Contains("length"));
+  t.length = 1;
+  t.mass = 0.01;
+  CHECK_THROWS_WITH(w.set_body_tethers({t}), Catch::Contains("segments >= 2"));
+  t.mass = 0;
+  CHECK_NOTHROW(w.set_body_tethers({t}));
+  CHECK(w.body_tether_polylines().size() == 1);
+  SimulationOptions o;
+  o.integrator = Integrator::Bdf2;
+  std::vector<Simulation> b2;
+  b2.emplace_back(env, helium(env, 400.0), Environment{}, o, Eigen::Vector3d::Zero());
+  b2.emplace_back(env, helium(env, 400.0), Environment{}, o, Eigen::Vector3d(1, 0, 0));
+  World w2(std::move(b2), {});
+  CHECK_THROWS_WITH(w2.set_body_tethers({t}), Catch::Contains("implicit_euler") && Catch::Contains("body 0"));
 }

@@ -20,6 +20,9 @@
 
 namespace balloon {
 
+/// SceneTether's "attach" keywords.
+constexpr int kAttachBottom = -1, kAttachTop = -2;
+
 struct Scene {
   std::string name = "party balloon";
 
@@ -108,14 +111,21 @@ struct Scene {
   };
   std::vector<ColliderSpec> collider_specs;
   /// A tether of the scene (`tethers: [...]`): Tether's keys, with the body it ties and its
-  /// vertex (−1: "bottom", the lowest vertex along gravity at the start), and the payload as an
-  /// index into the scene's `payloads`.
+  /// vertex (kAttachBottom: "bottom", the lowest vertex along gravity at the start;
+  /// kAttachTop: "top", the highest), and the payload as an index into the scene's `payloads`.
   struct SceneTether {
     Tether tether;    ///< vertex, payload: as below
     int body = 0;     ///< index into bodies (0 for a one-body scene)
-    int vertex = -1;  ///< the envelope vertex, or −1 for "bottom"
+    int vertex = -1;  ///< the envelope vertex, kAttachBottom or kAttachTop
   };
   std::vector<SceneTether> tethers;
+  /// A tether between two bodies (`"to": {"body": B, "attach": ...}`): BodyTether's keys, with
+  /// each end's vertex as SceneTether's (resolved by make_scene_world).
+  struct SceneBodyTether {
+    BodyTether tether;
+    int vertex_a = -1, vertex_b = -1;
+  };
+  std::vector<SceneBodyTether> body_tethers;
   std::vector<Payload> payloads;  ///< held by tethers (`payloads: [...]`)
 };
 
@@ -123,6 +133,10 @@ struct Scene {
 /// (name, envelope, material, gas) in place of its body fields, and no bodies or connections.
 /// For a scene without bodies and i = 0, the scene itself. Throws InvalidInput for i out of range.
 Scene body_scene(const Scene& scene, std::size_t i);
+
+/// A tether end's vertex: `attach` itself when ≥ 0, else the lowest (kAttachBottom) or highest
+/// (kAttachTop) vertex of `start` (#V by 3) along gravity (−z without it).
+int attach_vertex(int attach, const Vertices& start, const Eigen::Vector3d& gravity);
 
 /// Body i's rigging: its tethers (the "bottom" vertex resolved on `rest_positions`, #V by 3 at
 /// the start, along gravity, or −z without it) and the payloads they hold (renumbered). Throws

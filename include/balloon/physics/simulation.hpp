@@ -216,8 +216,12 @@ class Simulation {
   /// gas connection moving gas at every step).
   void set_moles(double moles);
 
+  /// The state, the caches and the integrators' passes (internal: defined in
+  /// src/physics/simulation_internal.hpp).
+  class Impl;
+
  private:
-  class Impl;  // the state, the caches and the integrators' passes (src/physics/simulation_internal.hpp)
+  friend class World;  // steps its bodies together when they touch (world.hpp)
   std::unique_ptr<Impl> impl_;
 };
 

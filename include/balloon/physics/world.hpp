@@ -14,23 +14,47 @@
 /// sum over all open connections (no overshoot), and a step that would need more than
 /// kMaxExchangeSubsteps is refused (SolverDiverged, with what to change).
 /// A body that pops loses its gas: its connections carry nothing afterwards.
-/// With enable_body_contact(), bodies touch: each body's implicit step treats the others as they
-/// stand as obstacles (barrier contact, contact.hpp), so bodies stepped one after the other never
-/// cross (each step's collision check is against the others' current surfaces). Without it they
-/// pass through each other.
+/// With enable_body_contact(), bodies touch: every step solves all bodies together, one implicit
+/// step over all their unknowns, with barrier contact between every two envelopes (contact.hpp)
+/// whose force acts on both, equal and opposite; the collision check of the line search covers
+/// every pair, so no step crosses another body and a collision shares momentum as bodies do.
+/// Without it they pass through each other.
+/// Strings between two bodies (set_body_tethers: a balloon tied to another, a chain of balloons)
+/// are solved the same way: the bodies and the strings' joints in one implicit step, so a
+/// string pulls both ends with the inertia of both (tether.hpp's model of a string).
 
 #include <cstddef>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "balloon/physics/simulation.hpp"
 
 namespace balloon {
 
+namespace detail {
+class JointStep;
+}
+
 /// A gas connection (a tube, a valve) between two bodies of a World.
 struct GasConnection {
   int a = 0, b = 1;           ///< indices of the two bodies (distinct)
   double conductance = 0.0;   ///< G, mol/(s·Pa): flow G (p_a − p_b) from a to b
   double open_at = 0.0;       ///< s: the connection carries gas from this time on (a valve)
+};
+
+/// A string between two bodies of a World: from an envelope vertex of body `a` to one of body
+/// `b`, modelled as Tether is (tether.hpp): `segments` tension-only springs of length L/n and
+/// stiffness n k, the string's mass on its n − 1 joints (one segment when massless), gravity on
+/// the joints, no drag.
+struct BodyTether {
+  std::string name;
+  int a = 0, vertex_a = 0;  ///< the first body and its envelope vertex
+  int b = 1, vertex_b = 0;  ///< the second body (≠ a) and its envelope vertex
+  double length = 1.0;      ///< rest length L, m (> 0)
+  double mass = 0.0;        ///< kg (≥ 0; > 0 needs segments ≥ 2)
+  int segments = 1;         ///< n ≥ 1
+  double stiffness = 1000.0;  ///< k of the whole string, N/m (> 0)
 };
 
 class World {
@@ -43,16 +67,39 @@ class World {
   /// open_at < 0, a connection to a body whose gas is adiabatic (the exchange is isothermal), or
   /// bodies with different dt.
   World(std::vector<Simulation> bodies, std::vector<GasConnection> connections);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
 
   /// Advances every body by one step (Simulation::step, which may throw as documented there; the
-  /// bodies before the failing one have then taken their step), then moves the gas through the
-  /// connections open at the step's start for dt. Throws SolverDiverged when the exchange would
-  /// need more than kMaxExchangeSubsteps substeps.
+  /// bodies before the failing one have then taken their step; with body contact all bodies
+  /// step together, and a throw leaves them all at the failing substep's start), then moves the
+  /// gas through the connections open at the step's start for dt. Throws SolverDiverged when
+  /// the exchange would need more than kMaxExchangeSubsteps substeps.
   void step();
-  /// Makes every body an obstacle for every other (Simulation::set_contact_neighbours). Throws
-  /// InvalidInput for an explicit integrator or bodies that start intersecting.
+  /// Steps the bodies together from now on, touching (see above): each one's substeps are
+  /// one joint implicit solve with the others; a body that pops goes on with the others. The
+  /// contact between bodies takes the smallest d̂ of the bodies, the largest κ and
+  /// body_friction, and each body's `self` option for its own pairs; each body's
+  /// contact_report() then counts the pairs with the others in its min_distance. Throws
+  /// InvalidInput for an explicit integrator, bodies with different substep counts, or bodies
+  /// that start intersecting. Stepping one body on its own (body(i).step()) afterwards leaves
+  /// the others out.
   void enable_body_contact();
   bool body_contact() const { return body_contact_; }
+  /// Ties bodies together with strings (BodyTether), replacing any set before; the joints of a
+  /// string with mass start evenly spaced on the straight line between its ends, at rest. From
+  /// then on every step solves all bodies and the strings together (as with body contact, whose
+  /// contact between bodies stays as enable_body_contact left it). Throws InvalidInput for a
+  /// body or vertex index out of range, a string from a body to itself, a non-positive length or
+  /// stiffness, a negative mass, a string with mass and fewer than 2 segments, or a body whose
+  /// integrator is not implicit_euler or whose substeps differ from body 0's.
+  void set_body_tethers(std::vector<BodyTether> tethers);
+  const std::vector<BodyTether>& body_tethers() const { return tethers_; }
+  /// Each string between bodies as a polyline (body a's vertex, the joints, body b's vertex), m.
+  std::vector<Vertices> body_tether_polylines() const;
+  /// The tension of each string between bodies at its first segment (at body a), N (0 when slack).
+  std::vector<double> body_tether_tensions() const;
 
   std::size_t size() const { return bodies_.size(); }
   const Simulation& body(std::size_t i) const { return bodies_.at(i); }
@@ -87,6 +134,9 @@ class World {
   double time_ = 0;
   long steps_ = 0;
   bool body_contact_ = false;
+  std::vector<BodyTether> tethers_;
+  void rebuild_joint();
+  std::unique_ptr<detail::JointStep> joint_;  // with body contact or strings between bodies
 };
 
 }  // namespace balloon
