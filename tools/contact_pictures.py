@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Renders the README's contact pictures: the last frame of scenes/bouquet.json and of
-scenes/box_pour.json, drawn by the run itself (`output.render`), into docs/figures/.
+"""Renders the README's contact pictures: the last frame of scenes/bouquet.json, box_pour.json,
+chain.json and pair_lift.json, drawn by the run itself (`output.render`), into docs/figures/.
 Run from the project root after building: /usr/bin/python3 tools/contact_pictures.py
 (about a minute)."""
 import json
@@ -10,7 +10,7 @@ import tempfile
 from pathlib import Path
 
 root = Path(__file__).resolve().parent.parent
-for name in ["bouquet", "box_pour"]:
+for name in ["bouquet", "box_pour", "chain", "pair_lift"]:
     scene = json.loads((root / "scenes" / f"{name}.json").read_text())
     steps = round(scene["solver"]["duration"] / scene["solver"]["dt"])
     scene["output"] = {"frame_every": steps, "render": True, "series_every": 10}

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
-"""Writes the contact scenes scenes/bouquet.json, scenes/box_pour.json and scenes/chain.json (issue 14).
+"""Writes the contact scenes scenes/bouquet.json, box_pour.json, chain.json and pair_lift.json (issue 14).
 
 bouquet: seven helium party balloons on strings of 0.9-1.3 m tied to one anchor, in a gusting
 wind; box_pour: six air-filled balloons dropped into an open box; chain: three helium balloons
 one above the other, each tied by a string to the top of the one below, the lowest to an anchor
-on the ground, in a wind. Run from the project root:
+on the ground, in a wind; pair_lift: two helium balloons lifting one payload on two strings (a
+payload held by two bodies). Run from the project root:
     /usr/bin/python3 tools/make_contact_scenes.py
 """
 import json
@@ -79,7 +80,27 @@ def chain():
         "output": {"frame_every": 50, "series_every": 10},
     }
 
-for name, scene in [("bouquet", bouquet()), ("box_pour", box_pour()), ("chain", chain())]:
+def pair_lift():
+    bodies = [balloon("balloon %d" % i, [x, 0.0, 1.0]) for i, x in enumerate((-0.2, 0.2))]
+    card = [0.0, 0.0, 0.2]
+    tethers = []
+    for i, x in enumerate((-0.2, 0.2)):
+        # from the balloon's bottom (about 0.15 m under its centre) to the card, just taut
+        length = round(math.sqrt(x ** 2 + (1.0 - 0.15 - card[2]) ** 2), 3)
+        tethers.append({"name": "string %d" % i, "body": i, "attach": "bottom", "to": {"payload": 0},
+                        "length": length, "stiffness": 200})
+    return {
+        "name": "two balloons lifting one card",
+        "bodies": bodies,
+        "payloads": [{"name": "card", "mass": 0.005, "cd": 1.2, "area": 0.02, "position": card}],
+        "tethers": tethers,
+        "world": {"wind": [0.5, 0, 0]},
+        "contact": {"body_friction": 0.2},
+        "solver": {"integrator": "implicit_euler", "dt": 0.01, "duration": 3},
+        "output": {"frame_every": 50, "series_every": 10},
+    }
+
+for name, scene in [("bouquet", bouquet()), ("box_pour", box_pour()), ("chain", chain()), ("pair_lift", pair_lift())]:
     with open("scenes/%s.json" % name, "w") as f:
         json.dump(scene, f, indent=2)
         f.write("\n")

@@ -316,7 +316,7 @@ World make_scene_world(const Scene& scene, std::string* drag_reason) {
   World world(std::move(bodies), scene.connections);
   if (world.size() > 1 && scene.colliders.options.bodies && is_implicit(scene.solver.integrator)) {
     try {
-      world.enable_body_contact();
+      world.enable_body_contact(scene.colliders.options.body_joint);
     } catch (const InvalidInput& e) {
       throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
     }
@@ -325,14 +325,25 @@ World make_scene_world(const Scene& scene, std::string* drag_reason) {
     // strings between bodies ("bottom" and "top" on each body as it starts)
     const Eigen::Vector3d g = scene.environment.gravity;
     std::vector<BodyTether> ties;
+    std::vector<Payload> payloads;  // the world's: held by several bodies, in order of first use
+    std::vector<int> renumber(scene.payloads.size(), -1);
     for (const Scene::SceneBodyTether& bt : scene.body_tethers) {
       BodyTether t = bt.tether;
       t.vertex_a = attach_vertex(bt.vertex_a, world.body(static_cast<std::size_t>(t.a)).positions(), g);
-      t.vertex_b = attach_vertex(bt.vertex_b, world.body(static_cast<std::size_t>(t.b)).positions(), g);
+      if (t.payload >= 0) {
+        int& k = renumber[static_cast<std::size_t>(t.payload)];
+        if (k < 0) {
+          k = static_cast<int>(payloads.size());
+          payloads.push_back(scene.payloads[static_cast<std::size_t>(t.payload)]);
+        }
+        t.payload = k;
+      } else {
+        t.vertex_b = attach_vertex(bt.vertex_b, world.body(static_cast<std::size_t>(t.b)).positions(), g);
+      }
       ties.push_back(t);
     }
     try {
-      world.set_body_tethers(std::move(ties));
+      world.set_body_tethers(std::move(ties), std::move(payloads));
     } catch (const InvalidInput& e) {
       throw InvalidInput(printable(scene.name, 80) + ": " + e.what());
     }

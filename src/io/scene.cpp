@@ -496,7 +496,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     }
   }
   if (const json* tethers = top.array("tethers")) {
-    std::vector<long long> holder(s.payloads.size(), -1);
+    std::vector<long long> holder(s.payloads.size(), -1);  // the body holding it, or kSharedPayload
+    constexpr long long kSharedPayload = -2;
     // a tether's end on an envelope: a vertex index, "bottom" (−1) or "top" (−2)
     auto attach = [](auto& r) -> int {
       if (r.has("attach") && r.j_string("attach")) {
@@ -560,10 +561,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         if (pi >= static_cast<long long>(s.payloads.size()))
           to.fail("payload", "names payload " + std::to_string(pi) + ", but the scene has " +
                                  std::to_string(s.payloads.size()) + " (list them under 'payloads')");
-        if (holder[static_cast<size_t>(pi)] >= 0 && holder[static_cast<size_t>(pi)] != body)
-          to.fail("payload", "is held by bodies " + std::to_string(holder[static_cast<size_t>(pi)]) + " and " +
-                                 std::to_string(body) + ", which is not supported yet: give each body its own payload");
-        holder[static_cast<size_t>(pi)] = body;
+        // a payload held by several bodies is the world's (moved below)
+        long long& h = holder[static_cast<size_t>(pi)];
+        h = h < 0 || h == body ? body : kSharedPayload;
         st.tether.payload = static_cast<int>(pi);
       }
       to.finish();
@@ -577,8 +577,28 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       r.finish();
       s.tethers.push_back(st);
     }
+    // the tethers of a payload held by several bodies become strings between bodies and the
+    // world's payload (solved with all the bodies: World::set_body_tethers)
+    std::vector<Scene::SceneTether> own;
+    for (const Scene::SceneTether& st : s.tethers) {
+      if (st.tether.to != Tether::End::Payload || holder[static_cast<size_t>(st.tether.payload)] != kSharedPayload) {
+        own.push_back(st);
+        continue;
+      }
+      Scene::SceneBodyTether bt;
+      bt.tether.name = st.tether.name;
+      bt.tether.a = st.body;
+      bt.vertex_a = st.vertex;
+      bt.tether.payload = st.tether.payload;
+      bt.tether.length = st.tether.length;
+      bt.tether.mass = st.tether.mass;
+      bt.tether.segments = st.tether.segments;
+      bt.tether.stiffness = st.tether.stiffness;
+      s.body_tethers.push_back(bt);
+    }
+    s.tethers = std::move(own);
     for (size_t p = 0; p < holder.size(); ++p)
-      if (holder[p] < 0)
+      if (holder[p] == -1)
         throw InvalidInput(printable(name) + ": 'payloads[" + std::to_string(p) + "]' is held by no tether: tie it with "
                            "{\"to\": {\"payload\": " + std::to_string(p) + "}, ...} or drop it");
   } else if (!s.payloads.empty()) {
@@ -592,6 +612,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     o.friction_velocity = c.positive("friction_velocity", o.friction_velocity, "m/s");
     o.self = c.boolean("self", o.self);
     o.bodies = c.boolean("bodies", o.bodies);
+    o.body_joint = c.choice("body_solve", "joint", {"joint", "staggered"}) == "joint";
     o.body_friction = c.non_negative("body_friction", o.body_friction, "(Coulomb coefficient between envelopes)");
     c.finish();
   }
@@ -900,7 +921,8 @@ std::string scene_to_json(const Scene& s) {
     const BodyTether& t = bt.tether;
     if (!j.contains("tethers")) j["tethers"] = json::array();
     j["tethers"].push_back({{"name", t.name}, {"body", t.a}, {"attach", attach_json(bt.vertex_a)},
-                            {"to", {{"body", t.b}, {"attach", attach_json(bt.vertex_b)}}},
+                            {"to", t.payload >= 0 ? json{{"payload", t.payload}}
+                                                  : json{{"body", t.b}, {"attach", attach_json(bt.vertex_b)}}},
                             {"length", t.length}, {"mass", t.mass}, {"segments", t.segments}, {"stiffness", t.stiffness}});
   }
   j["contact"] = {{"distance", s.colliders.options.distance},
@@ -908,6 +930,7 @@ std::string scene_to_json(const Scene& s) {
                   {"friction_velocity", s.colliders.options.friction_velocity},
                   {"self", s.colliders.options.self},
                   {"bodies", s.colliders.options.bodies},
+                  {"body_solve", s.colliders.options.body_joint ? "joint" : "staggered"},
                   {"body_friction", s.colliders.options.body_friction}};
   if (s.environment.ambient.model == Ambient::Model::Constant)
     j["ambient"] = {{"model", "constant"},

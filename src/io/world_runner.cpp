@@ -100,6 +100,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
   // every body's payloads, body by body
   std::size_t payloads = 0;
   for (std::size_t i = 0; i < nb; ++i) payloads += world.body(i).rigging().payloads.size();
+  payloads += world.payloads().size();  // then the world's (held by several bodies)
   series_file.write(csv_header(nb) + payload_columns(payloads) + "\n");
   std::string series;
   bool series_lost = false;
@@ -118,6 +119,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
     }
     csv_row(series, world.time(), world.total_moles(), ds);
     for (std::size_t i = 0; i < nb && payloads > 0; ++i) append_payload_values(series, world.body(i).payload_positions());
+    if (!world.payloads().empty()) append_payload_values(series, world.payload_positions());
     series += "\n";
     series_time = world.time();
     try {
@@ -170,6 +172,7 @@ RunSummary detail::run_bodies(const Scene& scene, const RunOptions& options) {
       ro.lines = strings;
       for (std::size_t i = 0; i < nb; ++i)
         for (const Eigen::Vector3d& y : world.body(i).payload_positions()) ro.points.push_back(y);
+      for (const Eigen::Vector3d& y : world.payload_positions()) ro.points.push_back(y);
       for (const PlaneCollider& p : scene.colliders.planes) ro.planes.emplace_back(p.point, p.normal);
       collider_lines(world.body(0).colliders(), ro.lines);
       const fs::path png = fs::path(options.out_dir) / (FrameWriter::frame_stem(s.frames - 1) + ".png");

@@ -1,5 +1,6 @@
 #include "physics/joint_step.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,8 +12,8 @@
 namespace balloon::detail {
 
 JointStep::JointStep(std::vector<Simulation::Impl*> bodies, bool touch,
-                     const std::vector<BodyTether>& ties)
-    : bodies_(std::move(bodies)), ties_(ties) {
+                     const std::vector<BodyTether>& ties, const std::vector<Payload>& payloads)
+    : bodies_(std::move(bodies)), ties_(ties), payloads_(payloads) {
   // the envelopes as one mesh: faces and edges renumbered into the stacked rows
   Eigen::Index nv = 0, nf = 0, ne = 0;
   for (const Simulation::Impl* b : bodies_) {
@@ -52,16 +53,25 @@ JointStep::JointStep(std::vector<Simulation::Impl*> bodies, bool touch,
   // the strings between bodies: their nodes (body a's vertex, the joints, body b's vertex) and
   // segments, the joints at rest on the straight line between the ends
   gravity_ = bodies_.front()->envr_.gravity;
-  Eigen::Index joints = 0;
+  const Eigen::Index np = static_cast<Eigen::Index>(payloads_.size());
+  Eigen::Index joints = np;
   for (const BodyTether& t : ties_)
     if (t.mass > 0) joints += t.segments - 1;
   joint_mass_.resize(joints);
+  joint_cda_.setZero(joints);
   joint_x_.resize(joints, 3);
   joint_v_.setZero(joints, 3);
-  Eigen::Index next = 0;
+  for (Eigen::Index p = 0; p < np; ++p) {
+    const Payload& y = payloads_[static_cast<std::size_t>(p)];
+    joint_mass_(p) = y.mass;
+    joint_cda_(p) = y.drag_coefficient * y.area;
+    joint_x_.row(p) = y.position.transpose();
+  }
+  Eigen::Index next = np;
   for (const BodyTether& t : ties_) {
     const Eigen::Vector3d xa = bodies_[static_cast<std::size_t>(t.a)]->X_.row(t.vertex_a).transpose();
-    const Eigen::Vector3d xb = bodies_[static_cast<std::size_t>(t.b)]->X_.row(t.vertex_b).transpose();
+    const Eigen::Vector3d xb = t.payload >= 0 ? payloads_[static_cast<std::size_t>(t.payload)].position
+                                              : Eigen::Vector3d(bodies_[static_cast<std::size_t>(t.b)]->X_.row(t.vertex_b).transpose());
     std::vector<Node> nodes{{t.a, t.vertex_a}};
     if (t.mass > 0)
       for (int k = 1; k < t.segments; ++k) {
@@ -70,7 +80,7 @@ JointStep::JointStep(std::vector<Simulation::Impl*> bodies, bool touch,
         nodes.push_back({-1, static_cast<int>(next)});
         ++next;
       }
-    nodes.push_back({t.b, t.vertex_b});
+    nodes.push_back(t.payload >= 0 ? Node{-1, t.payload} : Node{t.b, t.vertex_b});
     const int pieces = static_cast<int>(nodes.size()) - 1;
     for (int k = 0; k < pieces; ++k)
       tie_segments_.push_back({nodes[static_cast<std::size_t>(k)], nodes[static_cast<std::size_t>(k) + 1],
@@ -131,6 +141,13 @@ double JointStep::tie_terms(const Vertices& X, Vertices& G) const {
     const Eigen::Vector3d d = (X.row(joint_row_ + p) - joint_tilde_.row(p)).transpose();
     energy += 0.5 * joint_mass_(p) * inv_h2 * d.squaredNorm();
     G.row(joint_row_ + p) += (joint_mass_(p) * inv_h2) * d.transpose();
+    if (joint_drag_(p) > 0) {
+      // h (k/6) |u|³ with u = (x − x_n)/h − wind: gradient ½ k |u| u
+      const Eigen::Vector3d u = (X.row(joint_row_ + p) - joint_x_.row(p)).transpose() / h_ - wind_;
+      const double sp = u.norm();
+      energy += h_ * joint_drag_(p) / 6.0 * sp * sp * sp;
+      G.row(joint_row_ + p) += (0.5 * joint_drag_(p) * sp) * u.transpose();
+    }
   }
   for (const TieSegment& sg : tie_segments_) {
     const Eigen::Index a = row_of(sg.a), b = row_of(sg.b);
@@ -153,6 +170,13 @@ std::vector<Vertices> JointStep::tie_polylines() const {
       line.row(static_cast<Eigen::Index>(k)) = node_position(nodes[k]).transpose();
     out.push_back(std::move(line));
   }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> JointStep::payload_positions(bool velocities) const {
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t p = 0; p < payloads_.size(); ++p)
+    out.emplace_back((velocities ? joint_v_ : joint_x_).row(static_cast<Eigen::Index>(p)).transpose());
   return out;
 }
 
@@ -194,9 +218,16 @@ void JointStep::linearize(const Vertices& X) {
     }
   }
   joint_inverse_.resize(nj, 9);
+  joint_u_.setZero(nj, 3);
   for (Eigen::Index p = 0; p < nj; ++p) {
     Block B = Eigen::Map<Block>(joint.row(p).data());
     B.diagonal().array() += joint_mass_(p) / (h_ * h_);
+    if (joint_drag_(p) > 0) {
+      const Eigen::Vector3d u = (X.row(joint_row_ + p) - joint_x_.row(p)).transpose() / h_ - wind_;
+      const double sp = u.norm();
+      joint_u_.row(p) = u.transpose();
+      if (sp > 0) B += (0.5 * joint_drag_(p) / h_) * (sp * Block::Identity() + u * u.transpose() / sp);
+    }
     Eigen::Map<Block>(joint_inverse_.row(p).data()) = B.inverse();
   }
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
@@ -215,8 +246,15 @@ void JointStep::hessian_times(const Vertices& P, Vertices& out) {
   }
   using Block = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   const Eigen::Index nj = joint_mass_.size();
-  for (Eigen::Index p = 0; p < nj; ++p)
+  for (Eigen::Index p = 0; p < nj; ++p) {
     out.row(joint_row_ + p) = (joint_mass_(p) / (h_ * h_)) * P.row(joint_row_ + p);
+    const double sp = joint_u_.row(p).norm();
+    if (joint_drag_(p) > 0 && sp > 0) {
+      // the drag, linearised where the joint's block was
+      const Eigen::Vector3d u = joint_u_.row(p).transpose(), q = P.row(joint_row_ + p).transpose();
+      out.row(joint_row_ + p) += ((0.5 * joint_drag_(p) / h_) * (sp * q + u * u.dot(q) / sp)).transpose();
+    }
+  }
   for (std::size_t s = 0; s < tie_segments_.size(); ++s) {
     const TieSegment& sg = tie_segments_[s];
     const Eigen::Index a = row_of(sg.a), b = row_of(sg.b);
@@ -290,6 +328,12 @@ void JointStep::substep(double h, int halvings) {
   h_ = h;
   joint_tilde_ = joint_x_ + h * joint_v_;
   joint_tilde_.rowwise() += (h * h) * gravity_.transpose();
+  // the payloads' drag: the air at the step's end (as a body's own payloads, implicit_step.cpp)
+  const Simulation::Impl& first = *bodies_.front();
+  wind_ = first.envr_.wind_at(first.time_ + h);
+  joint_drag_.setZero(nj);
+  for (Eigen::Index p = 0; p < nj; ++p)
+    if (joint_cda_(p) > 0) joint_drag_(p) = joint_cda_(p) * first.envr_.ambient.at(joint_x_(p, 2)).density;
   X_.resize(rows_, 3);
   start_.resize(rows_, 3);
   xn_env_.resize(env_rows_, 3);
@@ -347,6 +391,57 @@ void JointStep::substep(double h, int halvings) {
   for (std::size_t b = 0; b < n; ++b) bodies_[b]->implicit_commit(h);
 }
 
+namespace {
+using Box = Eigen::AlignedBox3d;
+Box bounds(const Vertices& X) {
+  return Box(X.colwise().minCoeff().transpose(), X.colwise().maxCoeff().transpose());
+}
+}  // namespace
+
+bool JointStep::apart(double h) const {
+  // each body's box at x_n, grown by twice the way it could go in h at its fastest vertex's
+  // speed (and gravity's), and by d̂: no two may meet
+  std::vector<Box> box;
+  for (const Simulation::Impl* b : bodies_) {
+    const double speed = b->Vel_.rowwise().norm().maxCoeff() + h * b->envr_.gravity.norm();
+    const double grow = 2.0 * h * speed + d_hat_;
+    Box x = bounds(b->X_);
+    x.min().array() -= grow;
+    x.max().array() += grow;
+    box.push_back(x);
+  }
+  for (std::size_t i = 0; i < box.size(); ++i)
+    for (std::size_t j = i + 1; j < box.size(); ++j)
+      if (box[i].intersects(box[j])) return false;
+  return true;
+}
+
+bool JointStep::alone_substep(double h) {
+  // every body's own implicit substep, its self contact its own (joint_ off for it); then the
+  // boxes swept from x_n to x_n+1 (a vertex moves on a straight line in the step), grown by d̂,
+  // must still be apart, or the step is taken again jointly
+  std::vector<Box> swept;
+  for (Simulation::Impl* b : bodies_) {
+    Box x = bounds(b->X_);
+    b->joint_ = false;
+    try {
+      b->implicit_substep(h, 0);
+    } catch (...) {
+      b->joint_ = true;
+      throw;
+    }
+    b->joint_ = true;
+    x.extend(bounds(b->X_));
+    x.min().array() -= d_hat_;
+    x.max().array() += d_hat_;
+    swept.push_back(x);
+  }
+  for (std::size_t i = 0; i < swept.size(); ++i)
+    for (std::size_t j = i + 1; j < swept.size(); ++j)
+      if (swept[i].intersects(swept[j])) return false;
+  return true;
+}
+
 void JointStep::step() {
   const SimulationOptions& o = bodies_.front()->opt_;
   const double h = o.dt / o.substeps;
@@ -356,7 +451,19 @@ void JointStep::step() {
     joint_x0_ = joint_x_;
     joint_v0_ = joint_v_;
     try {
-      substep(h, 0);
+      // bodies far apart and not tied take their own steps, as alone (a scene whose bodies
+      // never meet pays nothing for the joint solve); the check after it falls back on the
+      // joint step if two of them came near
+      bool done = false;
+      if (ties_.empty() && apart(h)) {
+        done = alone_substep(h);
+        if (!done)
+          for (std::size_t b = 0; b < bodies_.size(); ++b) {
+            bodies_[b]->roll_back(starts[b]);
+            starts[b] = bodies_[b]->begin_substep();
+          }
+      }
+      if (!done) substep(h, 0);
       for (Simulation::Impl* s : bodies_)
         if (s->envr_.ambient.model != Ambient::Model::Constant) (void)s->ambient_pressure();
     } catch (...) {

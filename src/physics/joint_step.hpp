@@ -14,12 +14,14 @@
 /// Newton's start is pulled back along x_n → start where those checks ask. A solve that fails
 /// is taken again as two halves by every body, down to h / 2^kMaxHalvings. The contact between
 /// bodies takes the smallest of the bodies' d̂, the largest κ and the largest body_friction.
-/// Bodies far apart cost only the broad phase's box test between them; every body takes as
-/// many Newton iterations as the slowest needs.
+/// Bodies that cannot meet in a substep and are not tied take their own steps instead, as
+/// alone (step()); bodies solved together take as many Newton iterations as the slowest needs.
 /// Strings between bodies (World::set_body_tethers) join the solve: their joints are unknowns
 /// after every body's rows, [ …; x_joint,0; …], with the terms of a body's own strings
 /// (world_objective.hpp): 1/(2h²) m_p |x_p − x̃_p|², x̃_p = x_p,n + h v_p,n + h² g, and
-/// ½ k_s (ℓ − L_s)² per stretched segment, whose ends are envelope rows or joints.
+/// ½ k_s (ℓ − L_s)² per stretched segment, whose ends are envelope rows or joints. Payloads held
+/// by strings from several bodies are joints too (the first ones), with their drag
+/// h (k_p/6) |u_p|³, u_p = (x_p − x_p,n)/h − wind, k_p = C_d ρ_air A.
 
 #include <Eigen/Core>
 #include <vector>
@@ -37,7 +39,10 @@ class JointStep final : public Objective {
   /// another: World checks), whether they touch one another, and the strings between them
   /// (checked: World::set_body_tethers; massive ones only on backward Euler bodies). Each
   /// body's self contact is taken here. The pointers must stay valid while this is used.
-  JointStep(std::vector<Simulation::Impl*> bodies, bool touch, const std::vector<BodyTether>& ties);
+  JointStep(std::vector<Simulation::Impl*> bodies, bool touch, const std::vector<BodyTether>& ties,
+            const std::vector<Payload>& payloads);
+  /// The payloads' positions (or velocities), m (m/s).
+  std::vector<Eigen::Vector3d> payload_positions(bool velocities) const;
 
   /// The strings between bodies as polylines (tether_polylines), m, and each one's tension at
   /// its first segment, N.
@@ -67,6 +72,12 @@ class JointStep final : public Objective {
 
  private:
   void substep(double h, int halvings);
+  /// Whether no two bodies can meet in a substep of h (their boxes at x_n, grown by the way
+  /// they could go and by d̂, are apart).
+  bool apart(double h) const;
+  /// Every body's own substep of h, each as if alone; false (the bodies have moved: the caller
+  /// rolls them back) when two bodies' swept boxes, grown by d̂, meet after it.
+  bool alone_substep(double h);
   /// Body b's rows of the joint X into x (its envelope, then its particles), and back.
   void gather(const Vertices& X, std::size_t b, Vertices& x) const;
   void scatter(const Vertices& x, std::size_t b, Vertices& X) const;
@@ -101,7 +112,10 @@ class JointStep final : public Objective {
     double rest = 1.0, stiffness = 1.0;
   };
   std::vector<TieSegment> tie_segments_;
-  Eigen::VectorXd joint_mass_;
+  std::vector<Payload> payloads_;
+  Eigen::VectorXd joint_mass_, joint_cda_, joint_drag_;  // per joint: m, C_d A, k_p this step
+  Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
+  Vertices joint_u_;  // per joint: u at the linearisation
   Vertices joint_x_, joint_v_, joint_x0_, joint_v0_, joint_tilde_;
   Eigen::Vector3d gravity_ = Eigen::Vector3d::Zero();
   double h_ = 0;

@@ -150,7 +150,10 @@ void World::exchange(double t0, double dt) {
   max_substeps_ = std::max(max_substeps_, m);
 }
 
-void World::enable_body_contact() {
+void World::enable_body_contact(bool joint) {
+  if (!joint && !tethers_.empty())
+    throw InvalidInput("bodies tied by strings are solved together: staggered body contact (contact.body_solve "
+                       "\"staggered\") cannot take strings between bodies; use \"joint\"");
   // each body checks that it can take contact and starts clear of the others (as neighbours:
   // set_contact_neighbours), then leaves the contact with them to the joint step
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
@@ -168,12 +171,14 @@ void World::enable_body_contact() {
                          ": bodies that touch are solved together and must share solver.substeps");
   }
   body_contact_ = true;
+  staggered_ = !joint;
   rebuild_joint();
 }
 
 void World::rebuild_joint() {
   joint_.reset();
-  if (bodies_.size() < 2 || (!body_contact_ && tethers_.empty())) return;
+  for (Simulation& s : bodies_) s.impl_->joint_ = false;
+  if ((bodies_.size() < 2 || !body_contact_ || staggered_) && tethers_.empty()) return;
   std::vector<Simulation::Impl*> impls;
   for (Simulation& s : bodies_) {
     Simulation::Impl& b = *s.impl_;
@@ -182,16 +187,37 @@ void World::rebuild_joint() {
     if (b.contact_report_.distance <= 0) b.contact_scale();  // the self contact's d̂ and κ
     impls.push_back(&b);
   }
-  joint_ = std::make_unique<detail::JointStep>(std::move(impls), body_contact_, tethers_);
+  joint_ = std::make_unique<detail::JointStep>(std::move(impls), body_contact_, tethers_, payloads_);
 }
 
-void World::set_body_tethers(std::vector<BodyTether> tethers) {
+void World::set_body_tethers(std::vector<BodyTether> tethers, std::vector<Payload> payloads) {
   const int n = static_cast<int>(bodies_.size());
+  if (staggered_ && !tethers.empty())
+    throw InvalidInput("strings between bodies need the bodies solved together, and body contact is staggered "
+                       "(contact.body_solve \"staggered\"): use \"joint\"");
+  for (std::size_t p = 0; p < payloads.size(); ++p) {
+    const Payload& y = payloads[p];
+    const std::string who = "the world's payload " + std::to_string(p) + (y.name.empty() ? "" : " ('" + y.name + "')");
+    if (!(y.mass > 0) || !std::isfinite(y.mass))
+      throw InvalidInput(who + ": mass must be a finite number of kg > 0, got " + detail::num(y.mass));
+    if (!(y.drag_coefficient >= 0) || !std::isfinite(y.drag_coefficient))
+      throw InvalidInput(who + ": cd must be finite and >= 0");
+    if (!(y.area >= 0) || !std::isfinite(y.area)) throw InvalidInput(who + ": area must be a finite number of m^2 >= 0");
+    if (!y.position.allFinite()) throw InvalidInput(who + ": position must be finite");
+    const bool held = std::any_of(tethers.begin(), tethers.end(),
+                                  [&](const BodyTether& t) { return t.payload == static_cast<int>(p); });
+    if (!held) throw InvalidInput(who + ": no string holds it: tie it to a body with a BodyTether whose payload is " + std::to_string(p));
+  }
   for (std::size_t t = 0; t < tethers.size(); ++t) {
     const BodyTether& th = tethers[t];
     const std::string who = "tether between bodies " + std::to_string(t) + (th.name.empty() ? "" : " ('" + th.name + "')");
     auto fail = [&](const std::string& why) { throw InvalidInput(who + ": " + why); };
-    for (const auto& [body, vertex] : {std::pair{th.a, th.vertex_a}, std::pair{th.b, th.vertex_b}}) {
+    if (th.payload >= static_cast<int>(payloads.size()))
+      fail("payload " + std::to_string(th.payload) + " does not exist (the world has " + std::to_string(payloads.size()) +
+           " payloads)");
+    std::vector<std::pair<int, int>> ends{{th.a, th.vertex_a}};
+    if (th.payload < 0) ends.emplace_back(th.b, th.vertex_b);
+    for (const auto& [body, vertex] : ends) {
       if (body < 0 || body >= n)
         fail("body " + std::to_string(body) + " does not exist (the world has " + std::to_string(n) +
              " bodies, numbered 0.." + std::to_string(n - 1) + ")");
@@ -209,7 +235,7 @@ void World::set_body_tethers(std::vector<BodyTether> tethers) {
              std::to_string(bodies_.front().options().substeps) +
              ": bodies tied together are solved together and must share solver.substeps");
     }
-    if (th.a == th.b)
+    if (th.payload < 0 && th.a == th.b)
       fail("ties body " + std::to_string(th.a) + " to itself: a string between bodies joins two different bodies");
     if (!(th.length > 0) || !std::isfinite(th.length))
       fail("length must be a finite number of m > 0, got " + detail::num(th.length));
@@ -222,7 +248,16 @@ void World::set_body_tethers(std::vector<BodyTether> tethers) {
       fail("a string with mass needs segments >= 2 (its mass sits on the joints between segments)");
   }
   tethers_ = std::move(tethers);
+  payloads_ = std::move(payloads);
   rebuild_joint();
+}
+
+std::vector<Eigen::Vector3d> World::payload_positions() const {
+  return joint_ ? joint_->payload_positions(false) : std::vector<Eigen::Vector3d>{};
+}
+
+std::vector<Eigen::Vector3d> World::payload_velocities() const {
+  return joint_ ? joint_->payload_positions(true) : std::vector<Eigen::Vector3d>{};
 }
 
 std::vector<Vertices> World::body_tether_polylines() const {

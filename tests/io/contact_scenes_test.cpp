@@ -144,6 +144,33 @@ TEST_CASE(
   std::filesystem::remove_all(o.out_dir);
 }
 
+TEST_CASE("Two balloons lift one payload held by both: it is the world's and it rises with them",
+          "[contact][scenes][tether]") {
+  const Scene scene = scene_file("pair_lift.json");
+  REQUIRE(scene.bodies.size() == 2);
+  CHECK(scene.tethers.empty());             // both strings hold the shared payload:
+  REQUIRE(scene.body_tethers.size() == 2);  // they are the world's
+  CHECK(scene_to_json(parse_scene(scene_to_json(scene), "again.json")) == scene_to_json(scene));
+  World w = make_scene_world(scene);
+  REQUIRE(w.payloads().size() == 1);
+  CHECK(w.body(0).rigging().payloads.empty());
+  const double z0 = w.payload_positions().at(0).z();
+  double smallest = 1e300;
+  CHECK(run_checked(w, Colliders{}, 150, 25, &smallest) == 0);
+  CHECK(smallest > 0);
+  const Eigen::Vector3d y = w.payload_positions().at(0);
+  INFO("the card rose from " << z0 << " to " << y.z() << " m, at " << w.payload_velocities().at(0).transpose() << " m/s");
+  CHECK(y.z() > z0 + 1.0);
+  const std::vector<Vertices> lines = w.body_tether_polylines();
+  REQUIRE(lines.size() == 2);
+  for (std::size_t t = 0; t < 2; ++t) {
+    CHECK(lines[t].row(lines[t].rows() - 1) == y.transpose());  // both end at the card
+    CHECK((lines[t].row(0) - lines[t].row(1)).norm() < 1.02 * w.body_tethers()[t].length);
+  }
+  // below both balloons, between them
+  CHECK(y.z() < std::min(w.body(0).diagnostics().centroid.z(), w.body(1).diagnostics().centroid.z()));
+}
+
 TEST_CASE(
     "Balloons poured into a box never intersect each other or the box and the box carries their "
     "net weight",

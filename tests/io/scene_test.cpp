@@ -565,6 +565,11 @@ TEST_CASE("Colliders tethers and payloads are read and bad ones are refused nami
     CHECK(t.body_tethers[0].tether.segments == 3);
     CHECK(t.body_tethers[0].tether.stiffness == 80);
     CHECK(scene_to_json(parse_scene(scene_to_json(t), "again.json")) == scene_to_json(t));
+    CHECK(t.colliders.options.body_joint);
+    CHECK_FALSE(parse_scene("{" + implicit + ", " + two + R"(, "contact": {"body_solve": "staggered"}})", "st.json")
+                    .colliders.options.body_joint);
+    CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "contact": {"body_solve": "together"}})"),
+               Catch::Contains("'contact.body_solve'"));
     CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"body": 1, "to": {"body": 1}, "length": 1}]})"),
                Catch::Contains("'tethers[0].to.body' is the tether's own body 1"));
     CHECK_THAT(refusal("{" + implicit + ", " + two + R"(, "tethers": [{"to": {"body": 3}, "length": 1}]})"),

@@ -284,30 +284,37 @@ TEST_CASE("Two balloons colliding head-on without gravity stay apart and share t
   // Balloon A at 1 m/s into balloon B at rest, both solved as one implicit step (joint_step.hpp):
   // no step throws, no gap closes, and nothing but the barrier between them acts, so their joint
   // momentum is kept to the Newton tolerance (a conservation law, independent of the barrier's
-  // form), A slows and B is pushed off along +x. (Stepped one after the other, B against A as it
-  // stood, A rebounded as from a wall: the momentum went from 0.00628 to -0.0022 kg m/s.)
+  // form), A slows and B is pushed off along +x. The control: staggered (each body against the
+  // other as it stands) A rebounds as from a wall and the momentum is not kept.
   const EnvelopeModel env = envelope(2, 300.0, 0.004);
   Environment space;
   space.gravity.setZero();
   space.buoyancy = false;
   space.drag_coefficient = 0;
-  std::vector<Simulation> b;
-  b.emplace_back(env, helium(env, 400.0), space, implicit(0.005, 0.0), Eigen::Vector3d(-0.2, 0, 0));
-  b.emplace_back(env, helium(env, 400.0), space, implicit(0.005, 0.0), Eigen::Vector3d(0.2, 0, 0));
-  Vertices v = Vertices::Zero(env.rest.num_vertices(), 3);
-  v.col(0).setConstant(1.0);
-  b[0].set_state(b[0].positions(), v);
-  World w(std::move(b), {});
-  w.enable_body_contact();
-  auto momentum = [&] { return Eigen::Vector3d(w.body(0).diagnostics().momentum + w.body(1).diagnostics().momentum); };
-  const Eigen::Vector3d p0 = momentum();
+  auto collide = [&](bool joint, double* drift, double* gap, Eigen::Vector3d* p0) {
+    std::vector<Simulation> b;
+    b.emplace_back(env, helium(env, 400.0), space, implicit(0.005, 0.0), Eigen::Vector3d(-0.2, 0, 0));
+    b.emplace_back(env, helium(env, 400.0), space, implicit(0.005, 0.0), Eigen::Vector3d(0.2, 0, 0));
+    Vertices v = Vertices::Zero(env.rest.num_vertices(), 3);
+    v.col(0).setConstant(1.0);
+    b[0].set_state(b[0].positions(), v);
+    World w(std::move(b), {});
+    w.enable_body_contact(joint);
+    auto momentum = [&] { return Eigen::Vector3d(w.body(0).diagnostics().momentum + w.body(1).diagnostics().momentum); };
+    *p0 = momentum();
+    *gap = 1e300;
+    *drift = 0;
+    for (int n = 0; n < 120; ++n) {
+      REQUIRE_NOTHROW(w.step());
+      *gap = std::min({*gap, w.body(0).contact_report().min_distance, w.body(1).contact_report().min_distance});
+      *drift = std::max(*drift, (momentum() - *p0).norm());
+    }
+    return w;
+  };
+  double drift = 0, gap = 0;
+  Eigen::Vector3d p0;
+  const World w = collide(true, &drift, &gap, &p0);
   REQUIRE(p0.x() > 0);
-  double gap = 1e300, drift = 0;
-  for (int n = 0; n < 120; ++n) {
-    REQUIRE_NOTHROW(w.step());
-    gap = std::min({gap, w.body(0).contact_report().min_distance, w.body(1).contact_report().min_distance});
-    drift = std::max(drift, (momentum() - p0).norm());
-  }
   INFO("momentum " << p0.transpose() << " kg m/s at the start, largest drift " << drift
                    << "; A " << w.body(0).diagnostics().velocity.x() << " m/s, B "
                    << w.body(1).diagnostics().velocity.x() << " m/s at the end");
@@ -317,4 +324,11 @@ TEST_CASE("Two balloons colliding head-on without gravity stay apart and share t
   CHECK(w.body(0).diagnostics().velocity.x() < 0.5);  // A no longer runs on at 1 m/s
   CHECK(w.body(1).diagnostics().velocity.x() > 0.3);  // B took A's momentum
   CHECK(w.body(0).diagnostics().centroid.x() < w.body(1).diagnostics().centroid.x());
+  double staggered_drift = 0, staggered_gap = 0;
+  const World s = collide(false, &staggered_drift, &staggered_gap, &p0);
+  INFO("staggered: largest drift " << staggered_drift << " kg m/s; A " << s.body(0).diagnostics().velocity.x()
+                                   << " m/s, B " << s.body(1).diagnostics().velocity.x() << " m/s");
+  CHECK(staggered_gap > 0);                      // apart all the same
+  CHECK(staggered_drift > 0.5 * p0.norm());      // but the momentum is lost
+  CHECK(s.body(0).diagnostics().velocity.x() < 0);  // A rebounds as from a wall
 }

@@ -346,4 +346,72 @@ TEST_CASE("Bad strings between bodies are refused with the string named", "[phys
   b2.emplace_back(env, helium(env, 400.0), Environment{}, o, Eigen::Vector3d(1, 0, 0));
   World w2(std::move(b2), {});
   CHECK_THROWS_WITH(w2.set_body_tethers({t}), Catch::Contains("implicit_euler") && Catch::Contains("body 0"));
+  // staggered body contact cannot take strings between bodies, either way round
+  w.enable_body_contact(true);
+  CHECK_THROWS_WITH(w.enable_body_contact(false), Catch::Contains("staggered"));
+  std::vector<Simulation> b3;
+  b3.emplace_back(env, helium(env, 400.0), Environment{}, implicit(0.01, 0.0), Eigen::Vector3d::Zero());
+  b3.emplace_back(env, helium(env, 400.0), Environment{}, implicit(0.01, 0.0), Eigen::Vector3d(1, 0, 0));
+  World w3(std::move(b3), {});
+  w3.enable_body_contact(false);
+  CHECK_THROWS_WITH(w3.set_body_tethers({t}), Catch::Contains("staggered") && Catch::Contains("\"joint\""));
+}
+
+TEST_CASE("Two balloons lifting one payload rise at its terminal speed", "[physics][tether]") {
+  // Two helium balloons (no drag of their own) on strings to one payload with drag C_d A: at
+  // the terminal speed the drag takes what the lift leaves, ½ C_d ρ A v² = Σ (ρ V g − m g) −
+  // m_p g (from the measured volumes at the end), so v = sqrt(2 (Σ F − m_p g) / (C_d ρ A)).
+  // The strings pull the balloons together: they touch (body contact) and stay apart.
+  const EnvelopeModel env = test::spring_sphere(2, 3000.0, 0.004);
+  Environment air;
+  air.drag_coefficient = 0;
+  std::vector<Simulation> bodies;
+  bodies.emplace_back(env, helium(env, 400.0), air, implicit(0.01, 0.0), Eigen::Vector3d(-0.2, 0, 0));
+  bodies.emplace_back(env, helium(env, 400.0), air, implicit(0.01, 0.0), Eigen::Vector3d(0.2, 0, 0));
+  World w(std::move(bodies), {});
+  w.enable_body_contact();
+  Payload card;
+  card.name = "card";
+  card.mass = 0.01;
+  card.drag_coefficient = 1.0;
+  card.area = 0.5;
+  card.position = Eigen::Vector3d(0, 0, -0.8);
+  std::vector<BodyTether> strings;
+  for (int b = 0; b < 2; ++b) {
+    BodyTether t;
+    t.a = b;
+    t.vertex_a = lowest_vertex(w.body(static_cast<std::size_t>(b)).positions(), -Eigen::Vector3d::UnitZ());
+    t.payload = 0;
+    t.length = (w.body(static_cast<std::size_t>(b)).positions().row(t.vertex_a).transpose() - card.position).norm();
+    t.stiffness = 500;
+    strings.push_back(t);
+  }
+  w.set_body_tethers(strings, {card});
+  double gap = 1e300;
+  for (int n = 0; n < 250; ++n) {
+    w.step();
+    gap = std::min({gap, w.body(0).contact_report().min_distance, w.body(1).contact_report().min_distance});
+  }
+  const double g = kStandardGravity, rho = air.ambient.constant.density;
+  double lift = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Simulation& s = w.body(i);
+    lift += rho * enclosed_volume(s.positions(), s.envelope().rest.F()) * g -
+            (s.envelope().total_mass + s.gas().moles * s.gas().molar_mass) * g;
+  }
+  const double terminal = std::sqrt(2.0 * (lift - card.mass * g) / (card.drag_coefficient * rho * card.area));
+  const Eigen::Vector3d v = w.payload_velocities().at(0);
+  INFO("payload at " << v.z() << " m/s against " << terminal << " m/s; balloons at " << w.body(0).diagnostics().velocity.z()
+                     << " and " << w.body(1).diagnostics().velocity.z() << " m/s; smallest gap " << gap << " m");
+  CHECK(v.z() == Approx(terminal).epsilon(0.01));
+  CHECK(w.body(0).diagnostics().velocity.z() == Approx(terminal).epsilon(0.01));
+  CHECK(std::abs(v.x()) < 0.01 * v.z());  // straight up (the meshes are not mirror images: 1.5 mm/s sideways)
+  CHECK(gap > 0);
+  CHECK(gap < w.body(0).contact_report().distance);  // the strings pulled them together
+  CHECK(w.body_tether_polylines().size() == 2);
+  CHECK(w.payload_positions().at(0).z() > -0.8);  // lifted
+  // a payload no string holds, or a string to a payload that is not there
+  strings[1].payload = 1;
+  CHECK_THROWS_WITH(w.set_body_tethers(strings, {card}), Catch::Contains("payload 1 does not exist"));
+  CHECK_THROWS_WITH(w.set_body_tethers({}, {card}), Catch::Contains("payload 0 ('card')") && Catch::Contains("no string holds it"));
 }

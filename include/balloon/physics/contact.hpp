@@ -60,9 +60,14 @@ struct ContactOptions {
   /// Contact of an envelope with itself (point–triangle and edge–edge pairs that share no
   /// vertex), so a crumpling, popped envelope does not pass through itself.
   bool self = true;
-  /// Contact between the bodies of a world (World): each body's step treats the others as they
-  /// stand, so no step crosses another body.
+  /// Contact between the bodies of a world (World), so no step crosses another body.
   bool bodies = true;
+  /// How bodies that touch are solved (World::enable_body_contact): `joint`, in one implicit step,
+  /// so a collision shares momentum; or `staggered`, one after the other, each against the
+  /// others as they stand: cheaper (the box scene's first second at 0.41 of the joint cost, the bouquet's at 0.71),
+  /// keeps them apart and gets resting contact right, but a moving body rebounds from a resting
+  /// one as from a wall.
+  bool body_joint = true;
   /// Coulomb μ between envelopes (self and body–body contact).
   double body_friction = 0.0;
 };

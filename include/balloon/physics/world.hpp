@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "balloon/physics/simulation.hpp"
+#include "balloon/physics/tether.hpp"
 
 namespace balloon {
 
@@ -51,6 +52,7 @@ struct BodyTether {
   std::string name;
   int a = 0, vertex_a = 0;  ///< the first body and its envelope vertex
   int b = 1, vertex_b = 0;  ///< the second body (≠ a) and its envelope vertex
+  int payload = -1;         ///< ≥ 0: the string ends at the world's payload (b, vertex_b unused)
   double length = 1.0;      ///< rest length L, m (> 0)
   double mass = 0.0;        ///< kg (≥ 0; > 0 needs segments ≥ 2)
   int segments = 1;         ///< n ≥ 1
@@ -84,19 +86,29 @@ class World {
   /// contact_report() then counts the pairs with the others in its min_distance. Throws
   /// InvalidInput for an explicit integrator, bodies with different substep counts, or bodies
   /// that start intersecting. Stepping one body on its own (body(i).step()) afterwards leaves
-  /// the others out.
-  void enable_body_contact();
+  /// the others out. `joint` false: staggered instead (ContactOptions::body_joint): each body's
+  /// step treats the others as they stand as obstacles, one body after the other; refused
+  /// (InvalidInput) with strings between bodies, which need the joint step.
+  void enable_body_contact(bool joint = true);
   bool body_contact() const { return body_contact_; }
-  /// Ties bodies together with strings (BodyTether), replacing any set before; the joints of a
-  /// string with mass start evenly spaced on the straight line between its ends, at rest. From
-  /// then on every step solves all bodies and the strings together (as with body contact, whose
-  /// contact between bodies stays as enable_body_contact left it). Throws InvalidInput for a
-  /// body or vertex index out of range, a string from a body to itself, a non-positive length or
-  /// stiffness, a negative mass, a string with mass and fewer than 2 segments, or a body whose
-  /// integrator is not implicit_euler or whose substeps differ from body 0's.
-  void set_body_tethers(std::vector<BodyTether> tethers);
+  /// Ties bodies together with strings (BodyTether), and to payloads held by strings from
+  /// several bodies (tether.hpp's Payload: a point mass with gravity and its own drag), replacing
+  /// any set before; the joints of a string with mass start evenly spaced on the straight line
+  /// between its ends, and everything starts at rest. From then on every step solves all bodies,
+  /// the strings and the payloads together (as with body contact, whose contact between bodies
+  /// stays as enable_body_contact left it). Throws InvalidInput for a body, vertex or payload
+  /// index out of range, a string from a body to itself, a non-positive length or stiffness, a
+  /// negative mass, a string with mass and fewer than 2 segments, a payload with a mass ≤ 0, a
+  /// negative drag coefficient or area or held by no string, or a body whose integrator is not
+  /// implicit_euler or whose substeps differ from body 0's.
+  void set_body_tethers(std::vector<BodyTether> tethers, std::vector<Payload> payloads = {});
   const std::vector<BodyTether>& body_tethers() const { return tethers_; }
-  /// Each string between bodies as a polyline (body a's vertex, the joints, body b's vertex), m.
+  const std::vector<Payload>& payloads() const { return payloads_; }
+  /// The world's payloads' positions and velocities, m and m/s (payloads() order).
+  std::vector<Eigen::Vector3d> payload_positions() const;
+  std::vector<Eigen::Vector3d> payload_velocities() const;
+  /// Each string between bodies as a polyline (body a's vertex, the joints, body b's vertex or
+  /// the payload), m.
   std::vector<Vertices> body_tether_polylines() const;
   /// The tension of each string between bodies at its first segment (at body a), N (0 when slack).
   std::vector<double> body_tether_tensions() const;
@@ -133,8 +145,9 @@ class World {
   double max_number_ = 0;
   double time_ = 0;
   long steps_ = 0;
-  bool body_contact_ = false;
+  bool body_contact_ = false, staggered_ = false;
   std::vector<BodyTether> tethers_;
+  std::vector<Payload> payloads_;
   void rebuild_joint();
   std::unique_ptr<detail::JointStep> joint_;  // with body contact or strings between bodies
 };
