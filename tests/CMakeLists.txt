@@ -157,6 +157,13 @@ foreach(consumer cpp c pkgconfig python readme rust)
   set_tests_properties(install.${consumer}_consumer PROPERTIES FIXTURES_REQUIRED installed SKIP_RETURN_CODE 77)
 endforeach()
 
+# The CUSF burst calculator's formulas and the balloon presets (tools/cusf_calculator.py,
+# data/balloon_presets.csv: issue 17's yardstick). pytest exits 5 when it collects nothing.
+add_test(NAME tools.cusf_calculator COMMAND ${Python3_EXECUTABLE} -m pytest -p no:cacheprovider -q -rs
+  --rootdir=${CMAKE_CURRENT_SOURCE_DIR}/tools ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_cusf_calculator.py)
+set_tests_properties(tools.cusf_calculator PROPERTIES ENVIRONMENT
+  "PYTHONDONTWRITEBYTECODE=1;BALLOON_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
 # Every relative link and anchor in README.md and docs/*.md resolves.
 add_test(NAME docs.links COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_doc_links.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
