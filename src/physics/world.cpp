@@ -195,6 +195,19 @@ void World::set_body_tethers(std::vector<BodyTether> tethers, std::vector<Payloa
   if (staggered_ && !tethers.empty())
     throw InvalidInput("strings between bodies need the bodies solved together, and body contact is staggered "
                        "(contact.body_solve \"staggered\"): use \"joint\"");
+  // strings between bodies make every body a part of one backward Euler solve
+  if (!tethers.empty())
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const SimulationOptions& o = bodies_[i].options();
+      if (o.integrator != Integrator::ImplicitEuler)
+        throw InvalidInput("body " + std::to_string(i) + " takes " + integrator_name(o.integrator) +
+                           ": with strings between bodies every body needs solver.integrator implicit_euler (they "
+                           "are all solved in one backward Euler step)");
+      if (o.substeps != bodies_.front().options().substeps)
+        throw InvalidInput("body " + std::to_string(i) + " takes " + std::to_string(o.substeps) + " substeps and body 0 " +
+                           std::to_string(bodies_.front().options().substeps) +
+                           ": bodies tied together are solved together and must share solver.substeps");
+    }
   for (std::size_t p = 0; p < payloads.size(); ++p) {
     const Payload& y = payloads[p];
     const std::string who = "the world's payload " + std::to_string(p) + (y.name.empty() ? "" : " ('" + y.name + "')");
@@ -225,15 +238,6 @@ void World::set_body_tethers(std::vector<BodyTether> tethers, std::vector<Payloa
       if (vertex < 0 || vertex >= nv)
         fail("vertex " + std::to_string(vertex) + " is not a vertex of body " + std::to_string(body) + "'s envelope (0.." +
              std::to_string(nv - 1) + ")");
-      const SimulationOptions& o = bodies_[static_cast<std::size_t>(body)].options();
-      if (o.integrator != Integrator::ImplicitEuler)
-        fail("body " + std::to_string(body) + " takes " + integrator_name(o.integrator) +
-             ": strings between bodies need solver.integrator implicit_euler (they are solved with the bodies in one "
-             "backward Euler step)");
-      if (o.substeps != bodies_.front().options().substeps)
-        fail("body " + std::to_string(body) + " takes " + std::to_string(o.substeps) + " substeps and body 0 " +
-             std::to_string(bodies_.front().options().substeps) +
-             ": bodies tied together are solved together and must share solver.substeps");
     }
     if (th.payload < 0 && th.a == th.b)
       fail("ties body " + std::to_string(th.a) + " to itself: a string between bodies joins two different bodies");

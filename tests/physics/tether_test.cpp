@@ -346,6 +346,15 @@ TEST_CASE("Bad strings between bodies are refused with the string named", "[phys
   b2.emplace_back(env, helium(env, 400.0), Environment{}, o, Eigen::Vector3d(1, 0, 0));
   World w2(std::move(b2), {});
   CHECK_THROWS_WITH(w2.set_body_tethers({t}), Catch::Contains("implicit_euler") && Catch::Contains("body 0"));
+  // an untied body is in the one solve too
+  SimulationOptions sym = implicit(0.01, 0.0);
+  sym.integrator = Integrator::SymplecticEuler;
+  std::vector<Simulation> b4;
+  b4.emplace_back(env, helium(env, 400.0), Environment{}, implicit(0.01, 0.0), Eigen::Vector3d::Zero());
+  b4.emplace_back(env, helium(env, 400.0), Environment{}, implicit(0.01, 0.0), Eigen::Vector3d(1, 0, 0));
+  b4.emplace_back(env, helium(env, 400.0), Environment{}, sym, Eigen::Vector3d(3, 0, 0));
+  World w4(std::move(b4), {});
+  CHECK_THROWS_WITH(w4.set_body_tethers({t}), Catch::Contains("body 2 takes symplectic_euler"));
   // staggered body contact cannot take strings between bodies, either way round
   w.enable_body_contact(true);
   CHECK_THROWS_WITH(w.enable_body_contact(false), Catch::Contains("staggered"));

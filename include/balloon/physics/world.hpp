@@ -99,8 +99,9 @@ class World {
   /// stays as enable_body_contact left it). Throws InvalidInput for a body, vertex or payload
   /// index out of range, a string from a body to itself, a non-positive length or stiffness, a
   /// negative mass, a string with mass and fewer than 2 segments, a payload with a mass ≤ 0, a
-  /// negative drag coefficient or area or held by no string, or a body whose integrator is not
-  /// implicit_euler or whose substeps differ from body 0's.
+  /// negative drag coefficient or area or held by no string, or (with any string) a body of the
+  /// world, tied or not, whose integrator is not implicit_euler or whose substeps differ from
+  /// body 0's (every body is in the one solve).
   void set_body_tethers(std::vector<BodyTether> tethers, std::vector<Payload> payloads = {});
   const std::vector<BodyTether>& body_tethers() const { return tethers_; }
   const std::vector<Payload>& payloads() const { return payloads_; }
