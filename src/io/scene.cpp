@@ -498,6 +498,18 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   if (const json* tethers = top.array("tethers")) {
     std::vector<long long> holder(s.payloads.size(), -1);  // the body holding it, or kSharedPayload
     constexpr long long kSharedPayload = -2;
+    // a tether of body st.body as a string of the world's (its other end set by the caller)
+    auto between_bodies = [](const Scene::SceneTether& st) {
+      Scene::SceneBodyTether bt;
+      bt.tether.name = st.tether.name;
+      bt.tether.a = st.body;
+      bt.vertex_a = st.vertex;
+      bt.tether.length = st.tether.length;
+      bt.tether.mass = st.tether.mass;
+      bt.tether.segments = st.tether.segments;
+      bt.tether.stiffness = st.tether.stiffness;
+      return bt;
+    };
     // a tether's end on an envelope: a vertex index, "bottom" (−1) or "top" (−2)
     auto attach = [](auto& r) -> int {
       if (r.has("attach") && r.j_string("attach")) {
@@ -523,6 +535,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         r.fail("to", "is missing: give {\"anchor\": [x, y, z]}, {\"payload\": P} or {\"body\": B, \"attach\": ...}");
       Reader to = r.object("to");
       const bool anchor = to.has("anchor"), payload = to.has("payload"), other = to.has("body");
+      int to_body = -1, vertex_b = kAttachBottom;  // a string to another body: its end
       if (int(anchor) + int(payload) + int(other) != 1)
         to.fail("", "must name one end: {\"anchor\": [x, y, z]}, {\"payload\": P} or {\"body\": B, \"attach\": "
                     "VERTEX or \"bottom\"}");
@@ -534,25 +547,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
                               (body_total == 1 ? " body (0): list the bodies under 'bodies'"
                                                : " bodies, numbered 0.." + std::to_string(body_total - 1)));
         if (b == body) to.fail("body", "is the tether's own body " + std::to_string(b) + ": tie it to another body");
-        Scene::SceneBodyTether bt;
-        bt.tether.name = st.tether.name;
-        bt.tether.a = static_cast<int>(body);
-        bt.tether.b = static_cast<int>(b);
-        bt.vertex_a = st.vertex;
-        bt.vertex_b = attach(to);
-        to.finish();
-        if (!r.has("length")) r.fail("length", "is missing: give the string's rest length in m");
-        bt.tether.length = r.positive("length", 1.0, "m");
-        bt.tether.mass = r.non_negative("mass", 0.0, "kg");
-        bt.tether.segments = static_cast<int>(r.integer("segments", bt.tether.mass > 0 ? 8 : 1, 1));
-        if (bt.tether.mass > 0 && bt.tether.segments < 2)
-          r.fail("segments", "must be at least 2 for a string with mass (its mass sits on the joints between segments)");
-        bt.tether.stiffness = r.positive("stiffness", bt.tether.stiffness, "N/m (the whole string's)");
-        r.finish();
-        s.body_tethers.push_back(bt);
-        continue;
-      }
-      if (anchor) {
+        to_body = static_cast<int>(b);
+        vertex_b = attach(to);
+      } else       if (anchor) {
         st.tether.to = Tether::End::Anchor;
         st.tether.anchor = to.vector3("anchor", Eigen::Vector3d::Zero());
       } else {
@@ -575,7 +572,14 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         r.fail("segments", "must be at least 2 for a string with mass (its mass sits on the joints between segments)");
       st.tether.stiffness = r.positive("stiffness", st.tether.stiffness, "N/m (the whole string's)");
       r.finish();
-      s.tethers.push_back(st);
+      if (to_body < 0) {
+        s.tethers.push_back(st);
+        continue;
+      }
+      Scene::SceneBodyTether bt = between_bodies(st);
+      bt.tether.b = to_body;
+      bt.vertex_b = vertex_b;
+      s.body_tethers.push_back(bt);
     }
     // the tethers of a payload held by several bodies become strings between bodies and the
     // world's payload (solved with all the bodies: World::set_body_tethers)
@@ -585,15 +589,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         own.push_back(st);
         continue;
       }
-      Scene::SceneBodyTether bt;
-      bt.tether.name = st.tether.name;
-      bt.tether.a = st.body;
-      bt.vertex_a = st.vertex;
+      Scene::SceneBodyTether bt = between_bodies(st);
       bt.tether.payload = st.tether.payload;
-      bt.tether.length = st.tether.length;
-      bt.tether.mass = st.tether.mass;
-      bt.tether.segments = st.tether.segments;
-      bt.tether.stiffness = st.tether.stiffness;
       s.body_tethers.push_back(bt);
     }
     s.tethers = std::move(own);

@@ -183,12 +183,8 @@ std::vector<Eigen::Vector3d> JointStep::payload_positions(bool velocities) const
 std::vector<double> JointStep::tie_tensions() const {
   std::vector<double> out;
   const std::vector<Vertices> lines = tie_polylines();
-  for (std::size_t t = 0; t < lines.size(); ++t) {
-    const int pieces = static_cast<int>(lines[t].rows()) - 1;
-    const double rest = ties_[t].length / pieces, k = ties_[t].stiffness * pieces;
-    const double l = (lines[t].row(1) - lines[t].row(0)).norm();
-    out.push_back(l > rest ? k * (l - rest) : 0.0);
-  }
+  for (std::size_t t = 0; t < lines.size(); ++t)
+    out.push_back(first_segment_tension(lines[t], ties_[t].length, ties_[t].stiffness));
   return out;
 }
 

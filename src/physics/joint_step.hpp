@@ -54,9 +54,6 @@ class JointStep final : public Objective {
   /// air model's range) leaves every body as it was at the failing substep's start.
   void step();
 
-  /// The contact between the bodies: its d̂ and κ.
-  double distance() const { return d_hat_; }
-  double stiffness() const { return kappa_; }
 
   // The objective over the joint unknowns (#rows by 3).
   double value(const Vertices& X) override { return gradient(X, scratch_); }

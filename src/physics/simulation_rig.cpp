@@ -52,11 +52,7 @@ std::vector<double> Simulation::tether_tensions() const {
   const std::vector<Vertices> lines = tether_polylines();
   for (std::size_t t = 0; t < lines.size(); ++t) {
     const Tether& th = impl_->rigging_.tethers[t];
-    const bool massive = th.mass > 0;
-    const double rest = massive ? th.length / th.segments : th.length;
-    const double k = massive ? th.stiffness * th.segments : th.stiffness;
-    const double l = (lines[t].row(1) - lines[t].row(0)).norm();
-    out.push_back(l > rest ? k * (l - rest) : 0.0);
+    out.push_back(detail::first_segment_tension(lines[t], th.length, th.stiffness));
   }
   return out;
 }

@@ -25,6 +25,13 @@ Eigen::Vector3d slip(const PlaneCollider& p, const double* x, const double* xf) 
 
 }  // namespace
 
+double first_segment_tension(const Vertices& line, double length, double stiffness) {
+  const double pieces = static_cast<double>(line.rows() - 1);
+  const double rest = length / pieces, k = stiffness * pieces;
+  const double l = (line.row(1) - line.row(0)).norm();
+  return l > rest ? k * (l - rest) : 0.0;
+}
+
 Eigen::Matrix<double, 3, 3, Eigen::RowMajor> string_block(const Eigen::Vector3d& d, double rest,
                                                           double k) {
   const double l = d.norm();

@@ -34,6 +34,11 @@ namespace balloon::detail {
 Eigen::Matrix<double, 3, 3, Eigen::RowMajor> string_block(const Eigen::Vector3d& d, double rest,
                                                           double k);
 
+/// The tension of a string (its polyline: #points by 3, ends included; rest length L and
+/// stiffness k of the whole string, so each of its n = #points − 1 segments has L/n and n k) in
+/// its first segment: n k (ℓ − L/n) when stretched, else 0, N.
+double first_segment_tension(const Vertices& line, double length, double stiffness);
+
 /// One string segment: two ends, each an unknown's row (≥ 0) or a fixed anchor (−1 − a).
 struct StringSegment {
   int a = 0, b = 0;
